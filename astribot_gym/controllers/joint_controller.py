@@ -1,0 +1,51 @@
+"""Joint-space control: base velocity plus 22 servo targets."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from astribot_gym import conventions as cv
+from astribot_gym.controllers.action_validation import validate_action
+from astribot_gym.controllers.base_command import BaseVelocityRamp, clip_base_velocity
+from astribot_gym.robot import S1
+
+CONTROL_DT = 1.0 / cv.CONTROL_HZ
+
+
+class JointController:
+    """The joint action mode (25-D, `conventions.JOINT_ACTION_NAMES`).
+
+    Bounds: vx, vy in [-2, 2] m/s with the planar speed then scaled to at most 2 m/s; wz in [-2, 2] rad/s;
+    torso, head and arm targets within their joint ranges; grippers in [0, 1] (0 open, 1 closed).
+    Out-of-range components are clipped to these bounds; NaN / inf or a wrong shape raise ValueError.
+
+    Within the 50 ms control step each servo target moves linearly from its current value to the command,
+    at most at the joint's velocity limit (the actuator's ctrl range), so a command that is further away
+    than one step allows is reached over the following steps. The base velocity command is ramped at
+    2 m/s^2 (planar) and 4 rad/s^2 (yaw), then held for the step.
+    """
+
+    def __init__(self, robot: S1):
+        self.robot = robot
+        low = np.concatenate(
+            [[-cv.BASE_MAX_SPEED, -cv.BASE_MAX_SPEED, -cv.BASE_MAX_YAW_RATE], robot.servo_low]
+        )
+        high = np.concatenate([[cv.BASE_MAX_SPEED, cv.BASE_MAX_SPEED, cv.BASE_MAX_YAW_RATE], robot.servo_high])
+        self.action_space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
+        self._base_ramp = BaseVelocityRamp(CONTROL_DT)
+
+    def reset(self) -> None:
+        self._base_ramp.reset()
+
+    def apply(self, data: mujoco.MjData, action: object) -> np.ndarray:
+        """Validate and clip a 20 Hz action and write the servo rates for the coming step.
+
+        Returns the command actually applied (clipped).
+        """
+        a = validate_action(action, self.action_space, cv.JOINT_ACTION_NAMES)
+        a[:3] = clip_base_velocity(a[:3])
+        data.ctrl[:3] = self.robot.base_velocity_command(data, self._base_ramp(a[:3]), CONTROL_DT)
+        data.ctrl[3:] = (a[3:] - data.act[self.robot.act_adr[3:]]) / CONTROL_DT
+        return a

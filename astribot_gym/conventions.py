@@ -1,0 +1,58 @@
+"""Names, orders, rates and limits every part of the project shares (see DESIGN.md).
+
+Pure Python: importable without MuJoCo, torch or LeRobot (the policy plugin uses it).
+"""
+
+from __future__ import annotations
+
+# Rates. Physics 500 Hz, servo targets 250 Hz (RTG's output rate), env step / dataset frame 20 Hz.
+PHYSICS_DT = 0.002
+SERVO_HZ = 250
+CONTROL_HZ = 20
+CHUNK_SIZE = 32
+
+ARMS = ("left", "right")
+
+BASE_DOFS = ("base_x", "base_y", "base_yaw")
+TORSO_DOFS = ("torso_1", "torso_2", "torso_3", "torso_4")
+HEAD_DOFS = ("head_1", "head_2")
+ARM_DOFS = {arm: tuple(f"arm_{arm}_{i}" for i in range(1, 8)) for arm in ARMS}
+GRIPPER_DOFS = ("gripper_left", "gripper_right")
+
+#: The 25 actuated DoF, in the order used by states, joint actions, logs and the MJCF actuators.
+DOF_NAMES = BASE_DOFS + TORSO_DOFS + HEAD_DOFS + ARM_DOFS["left"] + ARM_DOFS["right"] + GRIPPER_DOFS
+#: The 22 DoF driven by position servos (everything but the velocity-driven base).
+SERVO_DOFS = DOF_NAMES[3:]
+
+BASE_VELOCITY_NAMES = ("base_vx", "base_vy", "base_wz")
+#: Joint-space action (25): base velocity in the base frame, then 22 servo targets.
+JOINT_ACTION_NAMES = BASE_VELOCITY_NAMES + SERVO_DOFS
+
+#: Base command limits: planar speed (m/s, the paper's 2 m/s) and yaw rate (rad/s), and the
+#: accelerations the commands are ramped with (m/s^2, rad/s^2; ours: the paper gives none).
+BASE_MAX_SPEED = 2.0
+BASE_MAX_YAW_RATE = 2.0
+BASE_MAX_ACCEL = 2.0
+BASE_MAX_YAW_ACCEL = 4.0
+
+CAMERAS = ("head", "left_wrist", "right_wrist")
+OPTIONAL_CAMERAS = ("chest",)
+
+
+def pose_names(prefix: str) -> tuple[str, ...]:
+    """Names of a 9-D pose vector: position, then the 6-D rotation (first two columns of R)."""
+    return tuple(f"{prefix}_{c}" for c in ("x", "y", "z", "r11", "r21", "r31", "r12", "r22", "r32"))
+
+
+#: `agent_pos` / `observation.state` (43): base velocity (3), torso (4), head (2), left and right
+#: end-effector poses in the base frame (9 each), grippers (2, 0 open .. 1 closed), arm joints (14).
+STATE_NAMES = (
+    BASE_VELOCITY_NAMES
+    + TORSO_DOFS
+    + HEAD_DOFS
+    + pose_names("ee_left")
+    + pose_names("ee_right")
+    + GRIPPER_DOFS
+    + ARM_DOFS["left"]
+    + ARM_DOFS["right"]
+)

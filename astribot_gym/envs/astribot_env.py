@@ -1,0 +1,175 @@
+"""`AstribotEnv`: the S1 in a MuJoCo scene, as a Gymnasium environment."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from astribot_gym import conventions as cv
+from astribot_gym.controllers import JointController
+from astribot_gym.pose_math import pose_to_vector
+from astribot_gym.rendering import CameraRenderer, Viewer
+from astribot_gym.robot import KEYFRAMES, SCENE_XML, S1
+
+ACTION_MODES = ("joint",)
+
+
+def _image_shape(image_size: int | Sequence[int]) -> tuple[int, int]:
+    if isinstance(image_size, int):
+        return image_size, image_size
+    height, width = (int(v) for v in image_size)
+    return height, width
+
+
+class AstribotEnv(gym.Env):
+    """The Astribot S1 in a MuJoCo scene (default: the empty room, `Astribot/S1Empty-v0`).
+
+    Timing: physics 500 Hz (servo targets move at that rate), one `step` = 50 ms (20 Hz).
+
+    Action (`action_mode="joint"`, 25-D): base velocity (vx, vy, wz) in the base frame, then targets for
+    torso_1..4, head_1..2, arm_left_1..7, arm_right_1..7 (rad) and gripper_left / gripper_right
+    (0 open, 1 closed); see `JointController` for bounds, clipping and interpolation.
+
+    Observation: `agent_pos` (43-D float32, `conventions.STATE_NAMES`) and, unless `cameras` is empty,
+    `pixels`: one uint8 H x W x 3 image per camera.
+
+    Args:
+        scene_xml: MJCF scene that includes the S1 robot file.
+        action_mode: "joint".
+        cameras: cameras rendered into `pixels` (from head, left_wrist, right_wrist, chest); () for none.
+        image_size: observation image size, an int or (height, width).
+        render_mode: None, "rgb_array" (frames from `render_camera`) or "human" (MuJoCo's viewer).
+        render_size: (height, width) of `render()` frames.
+        render_camera: camera used by `render()`.
+        init_keyframe: robot posture at reset: "home", "ready" or "squat".
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": cv.CONTROL_HZ}
+
+    def __init__(
+        self,
+        scene_xml: str | Path = SCENE_XML,
+        *,
+        action_mode: str = "joint",
+        cameras: Sequence[str] = cv.CAMERAS,
+        image_size: int | Sequence[int] = 224,
+        render_mode: str | None = None,
+        render_size: Sequence[int] = (480, 640),
+        render_camera: str = "follow",
+        init_keyframe: str = "ready",
+    ):
+        if action_mode not in ACTION_MODES:
+            raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}")
+        if init_keyframe not in KEYFRAMES:
+            raise ValueError(f"init_keyframe must be one of {KEYFRAMES}, got {init_keyframe!r}")
+        self.model = mujoco.MjModel.from_xml_path(str(scene_xml))
+        if abs(self.model.opt.timestep - cv.PHYSICS_DT) > 1e-12:
+            raise ValueError(f"{scene_xml} must use timestep {cv.PHYSICS_DT}, not {self.model.opt.timestep}")
+        self.data = mujoco.MjData(self.model)
+        self.robot = S1(self.model)
+        self.controller = JointController(self.robot)
+        self.action_space = self.controller.action_space
+        self.render_mode = render_mode
+        self._init_keyframe = init_keyframe
+        self._image_shape = _image_shape(image_size)
+        self._cameras = tuple(cameras)
+        self._camera_renderer = (
+            CameraRenderer(self.model, self._cameras, *self._image_shape) if self._cameras else None
+        )
+        self._render_size = tuple(render_size)
+        self._render_camera = render_camera
+        self._frame_renderer: CameraRenderer | None = None
+        self._viewer: Viewer | None = None
+        self._n_substeps = round(1.0 / (cv.CONTROL_HZ * cv.PHYSICS_DT))
+        self._state = np.zeros(len(cv.STATE_NAMES))
+        self._bad_qacc = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+
+        obs_spaces: dict[str, spaces.Space] = {"agent_pos": self._state_space()}
+        if self._cameras:
+            obs_spaces["pixels"] = spaces.Dict(
+                {c: spaces.Box(0, 255, (*self._image_shape, 3), dtype=np.uint8) for c in self._cameras}
+            )
+        self.observation_space = spaces.Dict(obs_spaces)
+
+    # ----------------------------------------------------------------------------------------- gym API
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        super().reset(seed=seed)
+        self.robot.load_keyframe(self.data, self._init_keyframe)
+        self.controller.reset()
+        return self._observation(), self._info()
+
+    def step(self, action: object) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
+        self.controller.apply(self.data, action)
+        mujoco.mj_step(self.model, self.data, self._n_substeps)
+        self._check_physics()
+        if self._viewer is not None:
+            self._viewer.sync()
+        return self._observation(), 0.0, False, False, self._info()
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode == "rgb_array":
+            if self._frame_renderer is None:
+                self._frame_renderer = CameraRenderer(self.model, (self._render_camera,), *self._render_size)
+            return self._frame_renderer.render(self.data)[self._render_camera]
+        if self.render_mode == "human":
+            if self._viewer is None:
+                self._viewer = Viewer(self.model, self.data)
+            self._viewer.sync()
+        return None
+
+    def close(self) -> None:
+        for closable in (self._camera_renderer, self._frame_renderer, self._viewer):
+            if closable is not None:
+                closable.close()
+        self._camera_renderer = self._frame_renderer = self._viewer = None
+
+    # ----------------------------------------------------------------------------------------- helpers
+    def _state_space(self) -> spaces.Box:
+        """Bounds of `agent_pos`: what the robot can reach, with margins for soft limits and transients."""
+        joints = self.model.jnt_range[self.robot.joint_ids[3:]]
+        speed = [cv.BASE_MAX_SPEED + 1.0] * 2 + [cv.BASE_MAX_YAW_RATE + 1.0]
+        pose = [2.5] * 3 + [1.0] * 6
+        high = np.concatenate([speed, joints[:6, 1] + 0.1, pose, pose, [1.1, 1.1], joints[6:, 1] + 0.1])
+        low = np.concatenate(
+            [np.negative(speed), joints[:6, 0] - 0.1, np.negative(pose), np.negative(pose), [-0.1, -0.1],
+             joints[6:, 0] - 0.1]
+        )
+        return spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
+
+    def state_vector(self) -> np.ndarray:
+        """`agent_pos` (float64), laid out as `conventions.STATE_NAMES`."""
+        d, robot, out = self.data, self.robot, self._state
+        q = d.qpos[robot.qpos_adr]
+        out[0:3] = robot.base_velocity(d)
+        out[3:9] = q[3:9]
+        p, r = robot.ee_poses_in_base(d)
+        out[9:27] = pose_to_vector(p, r).ravel()
+        out[27:29] = robot.gripper_closure(d)
+        out[29:43] = q[9:23]
+        return out.copy()
+
+    def _observation(self) -> dict[str, Any]:
+        obs: dict[str, Any] = {"agent_pos": self.state_vector().astype(np.float32)}
+        if self._camera_renderer is not None:
+            obs["pixels"] = self._camera_renderer.render(self.data)
+        return obs
+
+    def _info(self) -> dict[str, Any]:
+        return {"sim_time": self.data.time}
+
+    def _check_physics(self) -> None:
+        if self._bad_qacc.number:
+            raise RuntimeError(
+                f"the simulation became unstable at t={self.data.time:.3f} s (bad accelerations); "
+                "reset the environment"
+            )

@@ -1,0 +1,102 @@
+"""The S1 inside a compiled MuJoCo model: where its DoF, actuators, sites and cameras live.
+
+Every task scene includes the same robot file, so one `S1` index map serves the empty room and all tasks.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from astribot_gym import conventions as cv
+
+ASSET_DIR = Path(__file__).resolve().parent / "assets" / "astribot_s1"
+ROBOT_XML = ASSET_DIR / "s1.xml"
+SCENE_XML = ASSET_DIR / "scene.xml"
+
+KEYFRAMES = ("home", "ready", "squat")
+
+
+class S1:
+    """Index maps from the project's DoF names into `model` (which must contain s1.xml once).
+
+    Gripper DoF are reported as closure in [0, 1] (0 open, 1 closed): the finger tendon length divided by
+    the finger stroke.
+    """
+
+    def __init__(self, model: mujoco.MjModel):
+        self.model = model
+        joints = cv.BASE_DOFS + cv.TORSO_DOFS + cv.HEAD_DOFS + cv.ARM_DOFS["left"] + cv.ARM_DOFS["right"]
+        self.joint_ids = np.array([model.joint(n).id for n in joints])
+        #: qpos / qvel addresses of the 23 joint DoF (base, torso, head, arms), in DOF_NAMES order.
+        self.qpos_adr = model.jnt_qposadr[self.joint_ids]
+        self.dof_adr = model.jnt_dofadr[self.joint_ids]
+        self.actuator_ids = np.array([model.actuator(n).id for n in cv.DOF_NAMES])
+        if not np.array_equal(self.actuator_ids, np.arange(len(cv.DOF_NAMES))):
+            raise ValueError("the S1 actuators must come first in the model, in DOF_NAMES order")
+        #: Activation (servo target) address of each actuator.
+        self.act_adr = model.actuator_actadr[self.actuator_ids]
+        if np.any(self.act_adr < 0):
+            raise ValueError("every S1 actuator must integrate its target (intvelocity / integrator)")
+        self.gripper_tendon_ids = np.array([model.tendon(n).id for n in cv.GRIPPER_DOFS])
+        finger = model.joint("gripper_left_l")
+        #: Travel of each finger from open to closed (m).
+        self.finger_stroke = float(finger.range[1] - finger.range[0])
+        self.base_body_id = model.body("base").id
+        self.ee_site_ids = {arm: model.site(f"ee_{arm}").id for arm in cv.ARMS}
+        self._ee_sites = np.array([self.ee_site_ids[arm] for arm in cv.ARMS])
+        self._base_dofs = self.dof_adr[:3]
+        self._yaw_qpos = int(self.qpos_adr[2])
+        #: Lower / upper bounds of the 22 servo DoF (joint ranges; grippers 0..1).
+        self.servo_low = np.concatenate([model.jnt_range[self.joint_ids[3:], 0], [0.0, 0.0]])
+        self.servo_high = np.concatenate([model.jnt_range[self.joint_ids[3:], 1], [1.0, 1.0]])
+
+    def dof_positions(self, data: mujoco.MjData) -> np.ndarray:
+        """The 25 DoF positions: base x, y, yaw (world), torso, head, arms (rad), grippers (closure)."""
+        return np.concatenate([data.qpos[self.qpos_adr], self.gripper_closure(data)])
+
+    def gripper_closure(self, data: mujoco.MjData) -> np.ndarray:
+        return data.ten_length[self.gripper_tendon_ids] / self.finger_stroke
+
+    def base_velocity(self, data: mujoco.MjData) -> np.ndarray:
+        """(vx, vy, wz) of the base in its own frame."""
+        vx, vy, wz = data.qvel[self._base_dofs].tolist()
+        yaw = float(data.qpos[self._yaw_qpos])
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.array([c * vx + s * vy, -s * vx + c * vy, wz])
+
+    def base_pose(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """World position and rotation matrix of the `base` body."""
+        return data.xpos[self.base_body_id], data.xmat[self.base_body_id].reshape(3, 3)
+
+    def ee_poses_in_base(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (2, 3) and rotation matrices (2, 3, 3) of ee_left, ee_right in the base frame."""
+        p_base, r_base = self.base_pose(data)
+        p = (data.site_xpos[self._ee_sites] - p_base) @ r_base
+        r = r_base.T @ data.site_xmat[self._ee_sites].reshape(2, 3, 3)
+        return p, r
+
+    def base_velocity_command(self, data: mujoco.MjData, v_base: np.ndarray, horizon: float) -> np.ndarray:
+        """World-frame base actuator command (3,) for a base-frame (vx, vy, wz) held for `horizon` seconds.
+
+        The base turns at wz meanwhile, so (vx, vy) is rotated by the heading the base servo will track
+        halfway through: yaw_target + wz * horizon / 2. The displacement then points along the chord of
+        the arc, exact to first order in wz * horizon.
+        """
+        yaw = float(data.act[self.act_adr[2]]) + float(v_base[2]) * horizon / 2
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.array([c * v_base[0] - s * v_base[1], s * v_base[0] + c * v_base[1], v_base[2]])
+
+    def load_keyframe(self, data: mujoco.MjData, name: str) -> None:
+        """Reset `data` to keyframe `name` with every servo holding it, and run forward kinematics."""
+        mujoco.mj_resetDataKeyframe(self.model, data, self.model.key(name).id)
+        self.hold(data)
+        mujoco.mj_forward(self.model, data)
+
+    def hold(self, data: mujoco.MjData) -> None:
+        """Make every servo hold the current configuration: targets = positions, rates = 0."""
+        data.act[self.act_adr] = self.dof_positions(data)
+        data.ctrl[:] = 0.0

@@ -1,0 +1,149 @@
+"""Simulation and rendering speed of the S1 env.
+
+Measures, in one process on one core:
+- env steps/s without rendering (joint mode, a moving whole-body trajectory) and the real-time factor;
+- a bare `mj_step` loop replaying the same controls on the same model, and the env's overhead over it;
+- render frames/s of one 224x224 camera, and the rate of full 3-camera observations.
+Each figure is the median of several interleaved trials. Prints a table and writes JSON.
+
+    python benchmarks/sim_speed.py [--steps 400] [--trials 5] [--output benchmarks/results/sim_speed.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+import astribot_gym  # noqa: F401
+from astribot_gym import conventions as cv
+from astribot_gym.rendering import CameraRenderer
+
+GOALS = {"real_time_factor_min": 50.0, "overhead_max": 0.15, "observation_hz_min": 30.0}
+
+
+def moving_actions(env, steps: int) -> np.ndarray:
+    """A smooth whole-body motion: base circling, torso bending, arms swinging, grippers cycling."""
+    ready = env.unwrapped.data.act[3:].copy()
+    t = np.arange(steps) / cv.CONTROL_HZ
+    actions = np.tile(np.concatenate([[0.0, 0.0, 0.0], ready]), (steps, 1))
+    actions[:, 0] = 0.5 * np.sin(0.5 * t)
+    actions[:, 2] = 0.4 * np.cos(0.3 * t)
+    actions[:, 3 + cv.SERVO_DOFS.index("torso_3")] = 0.3 + 0.3 * np.sin(0.7 * t)
+    for arm, sign in (("left", -1), ("right", 1)):
+        actions[:, 3 + cv.SERVO_DOFS.index(f"arm_{arm}_1")] += sign * 0.4 * np.sin(1.1 * t)
+        actions[:, 3 + cv.SERVO_DOFS.index(f"arm_{arm}_4")] += 0.3 * np.sin(0.9 * t)
+        actions[:, 3 + cv.SERVO_DOFS.index(f"gripper_{arm}")] = 0.5 + 0.5 * np.sin(2.0 * t)
+    return actions
+
+
+def time_env(env, actions: np.ndarray) -> tuple[float, np.ndarray]:
+    env.reset(seed=0)
+    data = env.unwrapped.data
+    ctrls = np.empty((len(actions), env.unwrapped.model.nu))
+    start = time.perf_counter()
+    for i, action in enumerate(actions):
+        env.step(action)
+        ctrls[i] = data.ctrl
+    return time.perf_counter() - start, ctrls
+
+
+def time_bare(model: mujoco.MjModel, ctrls: np.ndarray, substeps: int) -> float:
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("ready").id)
+    start = time.perf_counter()
+    for ctrl in ctrls:
+        data.ctrl[:] = ctrl
+        mujoco.mj_step(model, data, substeps)
+    return time.perf_counter() - start
+
+
+def time_render(renderer: CameraRenderer, data: mujoco.MjData, frames: int) -> float:
+    renderer.render(data)  # warm-up
+    start = time.perf_counter()
+    for _ in range(frames):
+        renderer.render(data)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=400, help="env steps per physics trial")
+    parser.add_argument("--frames", type=int, default=60, help="renders per rendering trial")
+    parser.add_argument("--trials", type=int, default=5)
+    parser.add_argument("--output", type=Path, default=Path("benchmarks/results/sim_speed.json"))
+    args = parser.parse_args()
+
+    env = gym.make("Astribot/S1Empty-v0", cameras=())
+    env.reset(seed=0)
+    model = env.unwrapped.model
+    substeps = round(1.0 / (cv.CONTROL_HZ * cv.PHYSICS_DT))
+    actions = moving_actions(env, args.steps)
+    sim_seconds = args.steps / cv.CONTROL_HZ
+
+    env_times, bare_times = [], []
+    for _ in range(args.trials):
+        seconds, ctrls = time_env(env, actions)
+        env_times.append(seconds)
+        bare_times.append(time_bare(model, ctrls, substeps))
+    env.close()
+
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("ready").id)
+    mujoco.mj_forward(model, data)
+    one = CameraRenderer(model, ("head",), 224, 224)
+    three = CameraRenderer(model, cv.CAMERAS, 224, 224)
+    one_times, three_times = [], []
+    for _ in range(args.trials):
+        one_times.append(time_render(one, data, args.frames))
+        three_times.append(time_render(three, data, args.frames))
+    one.close()
+    three.close()
+
+    env_s, bare_s = float(np.median(env_times)), float(np.median(bare_times))
+    overheads = [e / b - 1.0 for e, b in zip(env_times, bare_times)]
+    results = {
+        "env_steps_per_s": args.steps / env_s,
+        "real_time_factor": sim_seconds / env_s,
+        "bare_real_time_factor": sim_seconds / bare_s,
+        "env_overhead_over_bare": float(np.median(overheads)),
+        "render_fps_per_224_camera": args.frames / float(np.median(one_times)),
+        "observation_hz_3_cameras_224": args.frames / float(np.median(three_times)),
+        "goals": GOALS,
+        "setup": {
+            "steps": args.steps,
+            "frames": args.frames,
+            "trials": args.trials,
+            "mujoco": mujoco.__version__,
+            "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"),
+            "cpu": platform.processor() or platform.machine(),
+            "cpu_count": os.cpu_count(),
+            "nv": int(model.nv),
+            "ngeom": int(model.ngeom),
+        },
+    }
+    rows = [
+        ("env steps/s (no rendering)", f"{results['env_steps_per_s']:.0f}", ""),
+        ("real-time factor (env)", f"{results['real_time_factor']:.1f}x", f">= {GOALS['real_time_factor_min']:.0f}x"),
+        ("real-time factor (bare mj_step)", f"{results['bare_real_time_factor']:.1f}x", ""),
+        ("env overhead over bare", f"{100 * results['env_overhead_over_bare']:.1f} %", f"<= {100 * GOALS['overhead_max']:.0f} %"),
+        ("render fps, one 224x224 camera", f"{results['render_fps_per_224_camera']:.1f}", ""),
+        ("3-camera observations / s", f"{results['observation_hz_3_cameras_224']:.1f}", f">= {GOALS['observation_hz_min']:.0f}"),
+    ]
+    width = max(len(r[0]) for r in rows)
+    for name, value, goal in rows:
+        print(f"{name:<{width}}  {value:>10}  {goal}")
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text(json.dumps(results, indent=2) + "\n")
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()

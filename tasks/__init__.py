@@ -1,0 +1,1 @@
+"""The Astribot Suite tasks (installed as `astribot_gym.tasks`)."""

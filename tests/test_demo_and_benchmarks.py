@@ -1,0 +1,36 @@
+"""The main job (scripted demo) and the speed benchmark run end to end."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import av
+
+from astribot_gym.demo import main as demo_main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_demo_writes_a_playable_mp4(tmp_path, capsys):
+    out = tmp_path / "demo.mp4"
+    demo_main(["--output", str(out), "--seconds", "0.5"])
+    assert f"wrote {out.resolve()}" in capsys.readouterr().out
+    with av.open(str(out)) as container:
+        frames = [f.to_ndarray(format="rgb24") for f in container.decode(video=0)]
+    assert len(frames) == 10
+    assert frames[0].shape == (480 + 212, 640, 3)
+    assert frames[-1].std() > 5
+
+
+def test_sim_speed_benchmark_writes_json(tmp_path):
+    out = tmp_path / "sim_speed.json"
+    cmd = [sys.executable, str(ROOT / "benchmarks" / "sim_speed.py"), "--steps", "10", "--frames", "2",
+           "--trials", "1", "--output", str(out)]
+    subprocess.run(cmd, check=True, capture_output=True, timeout=300)
+    results = json.loads(out.read_text())
+    for key in ("real_time_factor", "env_overhead_over_bare", "render_fps_per_224_camera",
+                "observation_hz_3_cameras_224"):
+        assert results[key] > (-1 if key == "env_overhead_over_bare" else 0)
