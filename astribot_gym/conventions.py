@@ -10,6 +10,8 @@ PHYSICS_DT = 0.002
 SERVO_HZ = 250
 CONTROL_HZ = 20
 CHUNK_SIZE = 32
+CONTROL_DT = 1.0 / CONTROL_HZ
+PHYSICS_STEPS_PER_CONTROL = round(CONTROL_DT / PHYSICS_DT)
 
 ARMS = ("left", "right")
 
@@ -35,6 +37,10 @@ BASE_MAX_YAW_RATE = 2.0
 BASE_MAX_ACCEL = 2.0
 BASE_MAX_YAW_ACCEL = 4.0
 
+#: End-effector action representations (see `pose_math`); `joint` is the joint-space ablation.
+EE_REPRESENTATIONS = ("ee_delta_ego", "ee_delta_base", "ee_abs")
+ACTION_REPRESENTATIONS = EE_REPRESENTATIONS + ("joint",)
+
 CAMERAS = ("head", "left_wrist", "right_wrist")
 OPTIONAL_CAMERAS = ("chest",)
 
@@ -55,4 +61,17 @@ STATE_NAMES = (
     + GRIPPER_DOFS
     + ARM_DOFS["left"]
     + ARM_DOFS["right"]
+)
+
+
+#: End-effector action (29): base velocity (3), torso deltas (4), left and right end-effector action
+#: (position + 6-D rotation, 9 each; a delta or an absolute pose depending on the representation),
+#: head targets (2), grippers (2).
+EE_ACTION_NAMES = (
+    BASE_VELOCITY_NAMES
+    + tuple(f"{n}_delta" for n in TORSO_DOFS)
+    + pose_names("ee_left")
+    + pose_names("ee_right")
+    + HEAD_DOFS
+    + GRIPPER_DOFS
 )

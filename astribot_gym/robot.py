@@ -37,10 +37,20 @@ class S1:
         self.actuator_ids = np.array([model.actuator(n).id for n in cv.DOF_NAMES])
         if not np.array_equal(self.actuator_ids, np.arange(len(cv.DOF_NAMES))):
             raise ValueError("the S1 actuators must come first in the model, in DOF_NAMES order")
-        #: Activation (servo target) address of each actuator.
+        #: Activation address of each actuator (the servo's position reference).
         self.act_adr = model.actuator_actadr[self.actuator_ids]
         if np.any(self.act_adr < 0):
             raise ValueError("every S1 actuator must integrate its target (intvelocity / integrator)")
+        if not np.array_equal(self.act_adr, np.arange(self.act_adr[0], self.act_adr[0] + len(self.act_adr))):
+            raise ValueError("the S1 actuator activations must be contiguous, in DOF_NAMES order")
+        #: data.act / data.ctrl slices of the 25 S1 servos.
+        self.act_slice = slice(int(self.act_adr[0]), int(self.act_adr[0]) + len(cv.DOF_NAMES))
+        self.ctrl_slice = slice(0, len(cv.DOF_NAMES))
+        ids = self.actuator_ids
+        #: Velocity feed-forward lead kv / kp of each servo (s), see `command_servos`.
+        self.servo_lead = model.actuator_biasprm[ids, 2] / model.actuator_biasprm[ids, 1]
+        self.rate_low, self.rate_high = model.actuator_ctrlrange[ids, 0], model.actuator_ctrlrange[ids, 1]
+        self._act_low, self._act_high = model.actuator_actrange[ids, 0], model.actuator_actrange[ids, 1]
         self.gripper_tendon_ids = np.array([model.tendon(n).id for n in cv.GRIPPER_DOFS])
         finger = model.joint("gripper_left_l")
         #: Travel of each finger from open to closed (m).
@@ -76,17 +86,38 @@ class S1:
         """Positions (2, 3) and rotation matrices (2, 3, 3) of ee_left, ee_right in the base frame."""
         p_base, r_base = self.base_pose(data)
         p = (data.site_xpos[self._ee_sites] - p_base) @ r_base
-        r = r_base.T @ data.site_xmat[self._ee_sites].reshape(2, 3, 3)
-        return p, r
+        # R_base^T R_ee for both sites at once: (3 x 3)^T times the two matrices side by side
+        r = (r_base.T @ data.site_xmat[self._ee_sites].reshape(2, 3, 3).transpose(1, 0, 2).reshape(3, 6))
+        return p, r.reshape(3, 2, 3).transpose(1, 0, 2)
 
-    def base_velocity_command(self, data: mujoco.MjData, v_base: np.ndarray, horizon: float) -> np.ndarray:
-        """World-frame base actuator command (3,) for a base-frame (vx, vy, wz) held for `horizon` seconds.
+    def servo_targets(self, data: mujoco.MjData) -> np.ndarray:
+        """The 25 commanded servo positions (base x, y, yaw in the world, joints, gripper closure).
+
+        Assumes the rates in ctrl were written by `command_servos` (within their ranges).
+        """
+        return data.act[self.act_slice] - self.servo_lead * data.ctrl[self.ctrl_slice]
+
+    def command_servos(self, data: mujoco.MjData, targets: np.ndarray, rates: np.ndarray) -> None:
+        """Make the servos' commanded positions start at `targets` (25,) and move at `rates` (25,).
+
+        Rates are clipped to the velocity limits (the ctrl ranges) and integrated by MuJoCo. The servo
+        reference leads the commanded trajectory by kv/kp times its rate,
+        act = q* + (kv / kp) dq*,  so  kp (act - q) - kv dq = kp (q* - q) + kv (dq* - dq):
+        a PD servo with velocity feed-forward, which tracks a moving target without lag.
+        """
+        rates = np.clip(rates, self.rate_low, self.rate_high)
+        data.ctrl[self.ctrl_slice] = rates
+        data.act[self.act_slice] = np.clip(targets + self.servo_lead * rates, self._act_low, self._act_high)
+
+    @staticmethod
+    def base_velocity_command(yaw_target: float, v_base: np.ndarray, horizon: float) -> np.ndarray:
+        """World-frame base servo rates (3,) for a base-frame (vx, vy, wz) held for `horizon` seconds.
 
         The base turns at wz meanwhile, so (vx, vy) is rotated by the heading the base servo will track
-        halfway through: yaw_target + wz * horizon / 2. The displacement then points along the chord of
-        the arc, exact to first order in wz * horizon.
+        halfway through, yaw_target + wz * horizon / 2 (yaw_target: the commanded yaw now). The
+        displacement then points along the chord of the arc, exact to first order in wz * horizon.
         """
-        yaw = float(data.act[self.act_adr[2]]) + float(v_base[2]) * horizon / 2
+        yaw = float(yaw_target) + float(v_base[2]) * horizon / 2
         c, s = math.cos(yaw), math.sin(yaw)
         return np.array([c * v_base[0] - s * v_base[1], s * v_base[0] + c * v_base[1], v_base[2]])
 
@@ -98,5 +129,5 @@ class S1:
 
     def hold(self, data: mujoco.MjData) -> None:
         """Make every servo hold the current configuration: targets = positions, rates = 0."""
-        data.act[self.act_adr] = self.dof_positions(data)
-        data.ctrl[:] = 0.0
+        data.ctrl[self.ctrl_slice] = 0.0
+        data.act[self.act_slice] = self.dof_positions(data)

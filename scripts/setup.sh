@@ -2,7 +2,7 @@
 # Create ./.venv with Python >= 3.12 and install the project into it.
 #   scripts/setup.sh          the env suite (astribot-gym)
 #   scripts/setup.sh --test   ... plus the test extras
-# Python: python3.12 / python3.13 on PATH, else the newest pyenv 3.12+; override with PYTHON=/path/to/python.
+# Python: python3.12 on PATH, else pyenv's 3.12, else any Python >= 3.13; override with PYTHON=/path/to/python.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,16 +21,20 @@ find_python() {
     is_py312 "$PYTHON" && { echo "$PYTHON"; return 0; }
     echo "PYTHON=$PYTHON is not a working Python >= 3.12" >&2; return 1
   fi
-  for candidate in python3.12 python3.13 python3.14 python3; do
+  # Prefer 3.12 (what LeRobot 0.6 is tested with): on PATH, then pyenv's; then any newer Python.
+  if command -v python3.12 >/dev/null 2>&1 && is_py312 python3.12; then command -v python3.12; return 0; fi
+  local root="" version
+  if command -v pyenv >/dev/null 2>&1; then root="$(pyenv root)"; fi
+  for pattern in '^3\.12(\.[0-9]+)?$' '^3\.(1[3-9])(\.[0-9]+)?$'; do
+    if [ -n "$root" ]; then
+      for version in $(pyenv versions --bare 2>/dev/null | grep -E "$pattern" | sort -t. -k2,2nr -k3,3nr); do
+        if is_py312 "$root/versions/$version/bin/python"; then echo "$root/versions/$version/bin/python"; return 0; fi
+      done
+    fi
+  done
+  for candidate in python3.13 python3.14 python3; do
     if command -v "$candidate" >/dev/null 2>&1 && is_py312 "$candidate"; then command -v "$candidate"; return 0; fi
   done
-  if command -v pyenv >/dev/null 2>&1; then
-    local root version
-    root="$(pyenv root)"
-    for version in $(pyenv versions --bare 2>/dev/null | grep -E '^3\.(1[2-9])(\.[0-9]+)?$' | sort -t. -k2,2nr -k3,3nr); do
-      if is_py312 "$root/versions/$version/bin/python"; then echo "$root/versions/$version/bin/python"; return 0; fi
-    done
-  fi
   return 1
 }
 

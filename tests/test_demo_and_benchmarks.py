@@ -34,3 +34,12 @@ def test_sim_speed_benchmark_writes_json(tmp_path):
     for key in ("real_time_factor", "env_overhead_over_bare", "render_fps_per_224_camera",
                 "observation_hz_3_cameras_224"):
         assert results[key] > (-1 if key == "env_overhead_over_bare" else 0)
+
+
+def test_ik_speed_benchmark_writes_json(tmp_path):
+    out = tmp_path / "ik_speed.json"
+    cmd = [sys.executable, str(ROOT / "benchmarks" / "ik_speed.py"), "--steps", "6", "--output", str(out)]
+    subprocess.run(cmd, check=True, capture_output=True, timeout=300)
+    results = json.loads(out.read_text())["solvers"]
+    assert set(results) == {"daqp", "clarabel"}
+    assert all(r["median_ms"] > 0 and r["solves"] > 0 for r in results.values())

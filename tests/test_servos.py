@@ -88,15 +88,19 @@ def test_servo_targets_respect_joint_velocity_limits():
     env.reset(seed=0)
     u = env.unwrapped
     action = np.zeros(25)
-    action[3:] = u.data.act[3:]
+    action[3:] = u.robot.servo_targets(u.data)[3:]
     elbow = 3 + cv.SERVO_DOFS.index("arm_left_4")
     action[elbow] = 0.2  # from 1.32 rad: a 1.12 rad jump, 0.23 s at the 5 rad/s limit
-    q = [u.data.qpos[u.model.joint("arm_left_4").qposadr[0]]]
+    adr = u.model.joint("arm_left_4").qposadr[0]
+    targets, q = [u.robot.servo_targets(u.data)[elbow]], [u.data.qpos[adr]]
     for _ in range(10):
         env.step(action)
-        q.append(u.data.qpos[u.model.joint("arm_left_4").qposadr[0]])
-    speeds = np.abs(np.diff(q)) * cv.CONTROL_HZ
-    assert speeds.max() <= 5.0 * 1.05
+        targets.append(u.robot.servo_targets(u.data)[elbow])
+        q.append(u.data.qpos[adr])
+    target_speeds = np.abs(np.diff(targets)) * cv.CONTROL_HZ
+    assert target_speeds.max() <= 5.0 + 1e-9  # the commanded motion never exceeds the limit
+    assert target_speeds.max() > 4.9  # ... and uses it
+    assert (np.abs(np.diff(q)) * cv.CONTROL_HZ).max() <= 5.0 * 1.1  # tracking overshoots by < 10 %
     assert q[-1] == pytest.approx(0.2, abs=0.01)
     env.close()
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from astribot_gym import conventions as cv
@@ -9,12 +11,11 @@ from astribot_gym import conventions as cv
 
 def clip_base_velocity(v: np.ndarray) -> np.ndarray:
     """Scale (vx, vy) down to the maximum planar speed and clip wz to the maximum yaw rate."""
-    v = np.array(v, dtype=np.float64)
-    speed = float(np.hypot(v[0], v[1]))
+    vx, vy, wz = (float(x) for x in v)
+    speed = math.hypot(vx, vy)
     if speed > cv.BASE_MAX_SPEED:
-        v[:2] *= cv.BASE_MAX_SPEED / speed
-    v[2] = np.clip(v[2], -cv.BASE_MAX_YAW_RATE, cv.BASE_MAX_YAW_RATE)
-    return v
+        vx, vy = vx * cv.BASE_MAX_SPEED / speed, vy * cv.BASE_MAX_SPEED / speed
+    return np.array([vx, vy, min(max(wz, -cv.BASE_MAX_YAW_RATE), cv.BASE_MAX_YAW_RATE)])
 
 
 class BaseVelocityRamp:
@@ -35,10 +36,10 @@ class BaseVelocityRamp:
 
     def __call__(self, v_command: np.ndarray) -> np.ndarray:
         """The command to apply this step on the way to `v_command` (already clipped)."""
-        dv = np.asarray(v_command, dtype=np.float64) - self._v
-        planar = float(np.hypot(dv[0], dv[1]))
+        dx, dy, dw = (float(c - p) for c, p in zip(v_command, self._v))
+        planar = math.hypot(dx, dy)
         if planar > self._dv_max:
-            dv[:2] *= self._dv_max / planar
-        dv[2] = np.clip(dv[2], -self._dw_max, self._dw_max)
-        self._v = self._v + dv
+            dx, dy = dx * self._dv_max / planar, dy * self._dv_max / planar
+        dw = min(max(dw, -self._dw_max), self._dw_max)
+        self._v = self._v + np.array([dx, dy, dw])
         return self._v.copy()

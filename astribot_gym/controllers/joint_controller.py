@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import mujoco
 import numpy as np
 from gymnasium import spaces
@@ -10,8 +12,6 @@ from astribot_gym import conventions as cv
 from astribot_gym.controllers.action_validation import validate_action
 from astribot_gym.controllers.base_command import BaseVelocityRamp, clip_base_velocity
 from astribot_gym.robot import S1
-
-CONTROL_DT = 1.0 / cv.CONTROL_HZ
 
 
 class JointController:
@@ -34,10 +34,21 @@ class JointController:
         )
         high = np.concatenate([[cv.BASE_MAX_SPEED, cv.BASE_MAX_SPEED, cv.BASE_MAX_YAW_RATE], robot.servo_high])
         self.action_space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
-        self._base_ramp = BaseVelocityRamp(CONTROL_DT)
+        self._base_ramp = BaseVelocityRamp(cv.CONTROL_DT)
 
-    def reset(self) -> None:
+    def reset(self, data: mujoco.MjData) -> None:
+        del data  # the servos' own state is the joint command
         self._base_ramp.reset()
+
+    def hold_action(self, data: mujoco.MjData) -> np.ndarray:
+        """The action that keeps the robot where it is commanded: base at rest, current servo targets."""
+        return np.concatenate([np.zeros(3), self.robot.servo_targets(data)[3:]])
+
+    def step(self, data: mujoco.MjData, action: object, advance: Callable[[int], None]) -> np.ndarray:
+        """Run one control step: write the servo rates, then `advance` the physics by 50 ms."""
+        applied = self.apply(data, action)
+        advance(cv.PHYSICS_STEPS_PER_CONTROL)
+        return applied
 
     def apply(self, data: mujoco.MjData, action: object) -> np.ndarray:
         """Validate and clip a 20 Hz action and write the servo rates for the coming step.
@@ -46,6 +57,9 @@ class JointController:
         """
         a = validate_action(action, self.action_space, cv.JOINT_ACTION_NAMES)
         a[:3] = clip_base_velocity(a[:3])
-        data.ctrl[:3] = self.robot.base_velocity_command(data, self._base_ramp(a[:3]), CONTROL_DT)
-        data.ctrl[3:] = (a[3:] - data.act[self.robot.act_adr[3:]]) / CONTROL_DT
+        targets = self.robot.servo_targets(data)
+        rates = np.empty(len(cv.DOF_NAMES))
+        rates[:3] = self.robot.base_velocity_command(targets[2], self._base_ramp(a[:3]), cv.CONTROL_DT)
+        rates[3:] = (a[3:] - targets[3:]) / cv.CONTROL_DT
+        self.robot.command_servos(data, targets, rates)
         return a

@@ -12,12 +12,13 @@ import numpy as np
 from gymnasium import spaces
 
 from astribot_gym import conventions as cv
-from astribot_gym.controllers import JointController
+from astribot_gym.controllers import EEController, JointController
 from astribot_gym.pose_math import pose_to_vector
 from astribot_gym.rendering import CameraRenderer, Viewer
 from astribot_gym.robot import KEYFRAMES, SCENE_XML, S1
+from astribot_gym.wbc import WholeBodyIKConfig
 
-ACTION_MODES = ("joint",)
+ACTION_MODES = ("joint", "ee")
 
 
 def _image_shape(image_size: int | Sequence[int]) -> tuple[int, int]:
@@ -32,22 +33,28 @@ class AstribotEnv(gym.Env):
 
     Timing: physics 500 Hz (servo targets move at that rate), one `step` = 50 ms (20 Hz).
 
-    Action (`action_mode="joint"`, 25-D): base velocity (vx, vy, wz) in the base frame, then targets for
-    torso_1..4, head_1..2, arm_left_1..7, arm_right_1..7 (rad) and gripper_left / gripper_right
-    (0 open, 1 closed); see `JointController` for bounds, clipping and interpolation.
+    Actions:
+    - `action_mode="ee"` (29-D, the paper's): base velocity, torso deltas, one end-effector action per arm
+      in `action_representation` (`ee_delta_ego`, `ee_delta_base`, `ee_abs`), head and gripper targets,
+      executed by the whole-body IK (`EEController`, `wbc.WholeBodyIK`).
+    - `action_mode="joint"` (25-D): base velocity (vx, vy, wz) in the base frame, then targets for
+      torso_1..4, head_1..2, arm_left_1..7, arm_right_1..7 (rad) and gripper_left / gripper_right
+      (0 open, 1 closed); see `JointController`.
 
     Observation: `agent_pos` (43-D float32, `conventions.STATE_NAMES`) and, unless `cameras` is empty,
     `pixels`: one uint8 H x W x 3 image per camera.
 
     Args:
         scene_xml: MJCF scene that includes the S1 robot file.
-        action_mode: "joint".
+        action_mode: "joint" or "ee".
         cameras: cameras rendered into `pixels` (from head, left_wrist, right_wrist, chest); () for none.
         image_size: observation image size, an int or (height, width).
         render_mode: None, "rgb_array" (frames from `render_camera`) or "human" (MuJoCo's viewer).
         render_size: (height, width) of `render()` frames.
         render_camera: camera used by `render()`.
         init_keyframe: robot posture at reset: "home", "ready" or "squat".
+        action_representation: end-effector representation of the "ee" mode.
+        ik_config: whole-body IK settings of the "ee" mode (solver, rate, weights, margins).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": cv.CONTROL_HZ}
@@ -63,6 +70,8 @@ class AstribotEnv(gym.Env):
         render_size: Sequence[int] = (480, 640),
         render_camera: str = "follow",
         init_keyframe: str = "ready",
+        action_representation: str = "ee_delta_ego",
+        ik_config: WholeBodyIKConfig | None = None,
     ):
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
@@ -75,7 +84,11 @@ class AstribotEnv(gym.Env):
             raise ValueError(f"{scene_xml} must use timestep {cv.PHYSICS_DT}, not {self.model.opt.timestep}")
         self.data = mujoco.MjData(self.model)
         self.robot = S1(self.model)
-        self.controller = JointController(self.robot)
+        self.controller: JointController | EEController = (
+            JointController(self.robot)
+            if action_mode == "joint"
+            else EEController(self.robot, action_representation, ik_config or WholeBodyIKConfig())
+        )
         self.action_space = self.controller.action_space
         self.render_mode = render_mode
         self._init_keyframe = init_keyframe
@@ -88,7 +101,6 @@ class AstribotEnv(gym.Env):
         self._render_camera = render_camera
         self._frame_renderer: CameraRenderer | None = None
         self._viewer: Viewer | None = None
-        self._n_substeps = round(1.0 / (cv.CONTROL_HZ * cv.PHYSICS_DT))
         self._state = np.zeros(len(cv.STATE_NAMES))
         self._bad_qacc = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
 
@@ -105,12 +117,11 @@ class AstribotEnv(gym.Env):
     ) -> tuple[dict[str, Any], dict[str, Any]]:
         super().reset(seed=seed)
         self.robot.load_keyframe(self.data, self._init_keyframe)
-        self.controller.reset()
+        self.controller.reset(self.data)
         return self._observation(), self._info()
 
     def step(self, action: object) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
-        self.controller.apply(self.data, action)
-        mujoco.mj_step(self.model, self.data, self._n_substeps)
+        self.controller.step(self.data, action, self._advance)
         self._check_physics()
         if self._viewer is not None:
             self._viewer.sync()
@@ -146,6 +157,10 @@ class AstribotEnv(gym.Env):
         )
         return spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
 
+    def hold_action(self) -> np.ndarray:
+        """An action (of the current action mode) that holds every command where it is."""
+        return self.controller.hold_action(self.data)
+
     def state_vector(self) -> np.ndarray:
         """`agent_pos` (float64), laid out as `conventions.STATE_NAMES`."""
         d, robot, out = self.data, self.robot, self._state
@@ -157,6 +172,9 @@ class AstribotEnv(gym.Env):
         out[27:29] = robot.gripper_closure(d)
         out[29:43] = q[9:23]
         return out.copy()
+
+    def _advance(self, physics_steps: int) -> None:
+        mujoco.mj_step(self.model, self.data, physics_steps)
 
     def _observation(self) -> dict[str, Any]:
         obs: dict[str, Any] = {"agent_pos": self.state_vector().astype(np.float32)}

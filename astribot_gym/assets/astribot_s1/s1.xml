@@ -21,7 +21,9 @@
     ctrl = target velocity, act = servo target, force = kp (act - q) - kv qdot, clipped to the effort limit.
   The base servos act on planar world-frame slides (ctrl = world-frame velocity, |ctrl| <= 2 m/s); joint
   ctrl ranges are the joint velocity limits of the fact table, so servo targets never move faster than the
-  real joints can; gripper act is the closure target (0 = open, 1 = closed), ctrl its rate (<= 15 /s), and one
+  real joints can. kv gives a damping ratio of about 1 for each joint's own inertia in the ready posture
+  (MuJoCo's dampratio would use the much smaller inertia of a joint whose neighbours are free). Gripper
+  act is the closure target (0 = open, 1 = closed), ctrl its rate (<= 15 /s), and one
   actuator drives both fingers through a tendon and an equality. Gravity is compensated through the
   actuators (gravcomp + actuatorgravcomp), so it counts against the effort limits.
 
@@ -70,29 +72,29 @@
       </default>
       <default class="torso">
         <joint armature="0.5" damping="5"/>
-        <intvelocity kp="60000" dampratio="1" forcerange="-200 200" inheritrange="1"/>
+        <intvelocity kp="60000" forcerange="-465 465" inheritrange="1"/>
       </default>
       <default class="head">
         <joint armature="0.01" damping="0.2"/>
-        <intvelocity kp="100" dampratio="1" forcerange="-15 15" ctrlrange="-2 2" inheritrange="1"/>
+        <intvelocity kp="100" kv="4" forcerange="-15 15" ctrlrange="-2 2" inheritrange="1"/>
       </default>
       <default class="shoulder">
         <joint armature="0.1" damping="1"/>
-        <intvelocity kp="10000" dampratio="1" forcerange="-80 80" ctrlrange="-3 3" inheritrange="1"/>
+        <intvelocity kp="10000" kv="160" forcerange="-80 80" ctrlrange="-3 3" inheritrange="1"/>
         <default class="shoulder_roll">
-          <intvelocity kp="5000" forcerange="-40 40"/>
+          <intvelocity kp="5000" kv="80" forcerange="-40 40"/>
         </default>
       </default>
       <default class="elbow">
         <joint armature="0.05" damping="0.5"/>
-        <intvelocity kp="5000" dampratio="1" forcerange="-45 45" ctrlrange="-5 5" inheritrange="1"/>
+        <intvelocity kp="5000" kv="70" forcerange="-45 45" ctrlrange="-5 5" inheritrange="1"/>
         <default class="forearm_roll">
-          <intvelocity kp="2000" forcerange="-20 20" ctrlrange="-10 10"/>
+          <intvelocity kp="2000" kv="21" forcerange="-20 20" ctrlrange="-10 10"/>
         </default>
       </default>
       <default class="wrist">
         <joint armature="0.02" damping="0.2"/>
-        <intvelocity kp="1000" dampratio="1" forcerange="-20 20" ctrlrange="-5 5" inheritrange="1"/>
+        <intvelocity kp="1000" kv="11" forcerange="-20 20" ctrlrange="-5 5" inheritrange="1"/>
       </default>
       <default class="finger">
         <joint type="slide" range="0 0.0455" armature="0.01" damping="2"/>
@@ -243,7 +245,7 @@
                               <geom class="visual" type="box" size="0.006 0.043 0.013" pos="0.014 -0.043 0"/>
                               <geom name="left_pad_l" class="pad" type="box" size="0.004 0.028 0.0125"
                                     pos="0.004 -0.058 0"/>
-                              <geom class="collision" type="box" size="0.006 0.043 0.013" pos="0.014 -0.043 0"/>
+                              <geom name="left_finger_l" class="collision" type="box" size="0.006 0.043 0.013" pos="0.014 -0.043 0"/>
                             </body>
                             <body name="gripper_left_finger_r" pos="-0.0475 -0.129 0" gravcomp="1">
                               <joint name="gripper_left_r" class="finger" axis="1 0 0"/>
@@ -251,7 +253,7 @@
                               <geom class="visual" type="box" size="0.006 0.043 0.013" pos="-0.014 -0.043 0"/>
                               <geom name="left_pad_r" class="pad" type="box" size="0.004 0.028 0.0125"
                                     pos="-0.004 -0.058 0"/>
-                              <geom class="collision" type="box" size="0.006 0.043 0.013" pos="-0.014 -0.043 0"/>
+                              <geom name="left_finger_r" class="collision" type="box" size="0.006 0.043 0.013" pos="-0.014 -0.043 0"/>
                             </body>
                           </body>
                         </body>
@@ -320,7 +322,7 @@
                               <geom class="visual" type="box" size="0.006 0.043 0.013" pos="0.014 -0.043 0"/>
                               <geom name="right_pad_l" class="pad" type="box" size="0.004 0.028 0.0125"
                                     pos="0.004 -0.058 0"/>
-                              <geom class="collision" type="box" size="0.006 0.043 0.013" pos="0.014 -0.043 0"/>
+                              <geom name="right_finger_l" class="collision" type="box" size="0.006 0.043 0.013" pos="0.014 -0.043 0"/>
                             </body>
                             <body name="gripper_right_finger_r" pos="-0.0475 -0.129 0" gravcomp="1">
                               <joint name="gripper_right_r" class="finger" axis="1 0 0"/>
@@ -328,7 +330,7 @@
                               <geom class="visual" type="box" size="0.006 0.043 0.013" pos="-0.014 -0.043 0"/>
                               <geom name="right_pad_r" class="pad" type="box" size="0.004 0.028 0.0125"
                                     pos="-0.004 -0.058 0"/>
-                              <geom class="collision" type="box" size="0.006 0.043 0.013" pos="-0.014 -0.043 0"/>
+                              <geom name="right_finger_r" class="collision" type="box" size="0.006 0.043 0.013" pos="-0.014 -0.043 0"/>
                             </body>
                           </body>
                         </body>
@@ -353,6 +355,8 @@
     <exclude body1="arm_left_link_3" body2="arm_left_link_5"/>
     <exclude body1="arm_right_link_3" body2="arm_right_link_5"/>
     <exclude body1="arm_left_link_5" body2="arm_left_link_7"/>
+    <exclude body1="gripper_left_finger_l" body2="gripper_left_finger_r"/>
+    <exclude body1="gripper_right_finger_l" body2="gripper_right_finger_r"/>
     <exclude body1="arm_right_link_5" body2="arm_right_link_7"/>
   </contact>
 
@@ -376,10 +380,10 @@
     <intvelocity name="base_x" class="base_xy" joint="base_x"/>
     <intvelocity name="base_y" class="base_xy" joint="base_y"/>
     <intvelocity name="base_yaw" class="base_yaw" joint="base_yaw"/>
-    <intvelocity name="torso_1" class="torso" joint="torso_1" ctrlrange="-1.5 1.5"/>
-    <intvelocity name="torso_2" class="torso" joint="torso_2" ctrlrange="-2 2"/>
-    <intvelocity name="torso_3" class="torso" joint="torso_3" ctrlrange="-2 2"/>
-    <intvelocity name="torso_4" class="torso" joint="torso_4" ctrlrange="-3 3"/>
+    <intvelocity name="torso_1" class="torso" joint="torso_1" kv="2800" ctrlrange="-1.5 1.5"/>
+    <intvelocity name="torso_2" class="torso" joint="torso_2" kv="1800" ctrlrange="-2 2"/>
+    <intvelocity name="torso_3" class="torso" joint="torso_3" kv="900" ctrlrange="-2 2"/>
+    <intvelocity name="torso_4" class="torso" joint="torso_4" kv="650" ctrlrange="-3 3"/>
     <intvelocity name="head_1" class="head" joint="head_1"/>
     <intvelocity name="head_2" class="head" joint="head_2"/>
     <intvelocity name="arm_left_1" class="shoulder" joint="arm_left_1"/>

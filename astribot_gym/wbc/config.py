@@ -1,0 +1,52 @@
+"""Settings of the whole-body IK (one config for the controller, the tests and the benchmark)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class WholeBodyIKConfig:
+    """Whole-body differential IK settings.
+
+    Attributes:
+        solver: qpsolvers backend ("daqp", "clarabel", "osqp", ... whatever is installed).
+        rate_hz: IK solves per second inside the env (a divisor of 500 and a multiple of 20).
+        position_cost / orientation_cost: end-effector frame task weights (per m / per rad).
+        torso_posture_cost: weight pulling the torso to its commanded posture (per rad).
+        head_posture_cost: weight pulling the head to its commanded angles (per rad); high, so the head
+            follows its command unless a collision limit stops it.
+        arm_posture_cost: weight pulling the arms to the nominal posture (per rad), for redundancy.
+        damping: Levenberg-Marquardt damping of the QP.
+        velocity_scale: fraction of the joint velocity limits the IK may use.
+        torso_acceleration_time / arm_acceleration_time: time for a torso / arm joint to reach its
+            velocity limit from rest (s); sets the acceleration limits so the torso's effort limits are
+            respected when it carries the upper body. Joint ranges are approached exponentially at a rate
+            (1/s) the slowest of these decelerations can follow: 0.9 / torso_acceleration_time (mink
+            ConfigurationLimit gain = rate / rate_hz), so braking at a joint limit never needs more.
+        collision_min_distance / collision_detection_distance: self-collision margins (m).
+        collision_rate: how fast (1/s) two geoms may close their remaining gap: approach speed <=
+            collision_rate * (distance - collision_min_distance); mink's per-solve gain is rate / rate_hz.
+        com_margin: distance kept between the COM projection and the support polygon's edges (m).
+        braking_weight: cost of exceeding the acceleration limit (per rad of displacement, squared)
+            when a safety limit needs more deceleration than it allows.
+        com_rate: how fast (1/s) the COM may approach the shrunk polygon's edge, like collision_rate.
+    """
+
+    solver: str = "daqp"
+    rate_hz: int = 100
+    position_cost: float = 10
+    orientation_cost: float = 5
+    torso_posture_cost: float = 0.1
+    head_posture_cost: float = 1.0
+    arm_posture_cost: float = 0.001
+    damping: float = 1e-4
+    velocity_scale: float = 0.99
+    torso_acceleration_time: float = 0.5
+    arm_acceleration_time: float = 0.15
+    collision_min_distance: float = 0.03
+    collision_detection_distance: float = 0.08
+    collision_rate: float = 5.0
+    braking_weight: float = 1e4
+    com_margin: float = 0.05
+    com_rate: float = 3.0

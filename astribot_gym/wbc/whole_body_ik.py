@@ -1,0 +1,195 @@
+"""Whole-body differential IK of the S1 on mink."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import warnings
+
+import mink
+import mujoco
+import numpy as np
+import qpsolvers
+from scipy import sparse
+
+from astribot_gym import conventions as cv
+from astribot_gym.robot import ROBOT_XML
+from astribot_gym.wbc.acceleration_limit import AccelerationLimit
+from astribot_gym.wbc.com_tipping_limit import ComTippingLimit
+from astribot_gym.wbc.config import WholeBodyIKConfig
+from astribot_gym.wbc.self_collision import self_collision_pairs
+
+#: The DoF the IK moves: torso, head and both arms. Base and fingers are inputs.
+IK_DOFS = cv.TORSO_DOFS + cv.HEAD_DOFS + cv.ARM_DOFS["left"] + cv.ARM_DOFS["right"]
+
+
+#: Box (half sizes, centre in the link_7 frame) covering every position of a gripper's two fingers,
+#: from fully open to closed: the IK keeps this envelope clear, so finger motion it does not control
+#: cannot cause a collision.
+GRIPPER_ENVELOPE = ((0.0675, 0.043, 0.0135), (0.0, -0.172, 0.0))
+
+
+def ik_model() -> mujoco.MjModel:
+    """The S1 for the IK: on the floor plane (z = 0, as in every scene), with a gripper envelope box on
+    each link_7 (see GRIPPER_ENVELOPE) and without the finger coupling equalities (kinematics need none).
+    """
+    spec = mujoco.MjSpec.from_file(str(ROBOT_XML))
+    for equality in list(spec.equalities):
+        spec.delete(equality)
+    size, pos = GRIPPER_ENVELOPE
+    for arm in cv.ARMS:
+        spec.body(f"arm_{arm}_link_7").add_geom(
+            name=f"{arm}_gripper_envelope", type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos,
+            contype=1, conaffinity=1, group=4,
+        )
+    spec.worldbody.add_geom(
+        name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05], contype=2, conaffinity=1
+    )
+    return spec.compile()
+
+
+class WholeBodyIK:
+    r"""One differential-IK step for the S1's torso, head and arms (20 DoF), assembled by mink.
+
+    Each call solves, over the joint displacement :math:`\Delta q` of the free DoF,
+
+    .. math:: \min \sum_{a} \|e_a(q) + J_a \Delta q\|^2_{W_a} + \|q + \Delta q - q^\star\|^2_{W_p}
+              + \lambda \|\Delta q\|^2
+
+    with frame tasks :math:`e_a` for ``ee_left`` / ``ee_right`` (world-frame targets), a posture task
+    pulling torso and head to their commanded posture and the arms to a nominal posture, and LM damping,
+    subject
+    to mink's joint-range and velocity limits (fact-table limits), collision avoidance between the arm,
+    torso, head and base geoms, `ComTippingLimit` and `AccelerationLimit`. Base pose and fingers are
+    frozen at their given values, so the QP is reduced to the 20 free DoF before qpsolvers solves it.
+    Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
+    harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
+    limit needs brake harder; if that fails too, the step returns zero velocity (hold) and counts a
+    failure.
+    """
+
+    def __init__(self, config: WholeBodyIKConfig = WholeBodyIKConfig(), model: mujoco.MjModel | None = None):
+        self.config = config
+        self.model = model if model is not None else ik_model()
+        m = self.model
+        if config.solver not in qpsolvers.available_solvers:
+            raise ValueError(f"QP solver {config.solver!r} is not installed; have {qpsolvers.available_solvers}")
+        self.configuration = mink.Configuration(m)
+        self._sparse = config.solver in qpsolvers.sparse_solvers and config.solver not in qpsolvers.dense_solvers
+        self.qpos_adr = {n: int(m.jnt_qposadr[m.joint(n).id]) for n in cv.DOF_NAMES[:23]}
+        self.free_dofs = np.array([m.jnt_dofadr[m.joint(n).id] for n in IK_DOFS])
+        self.free_qpos = np.array([self.qpos_adr[n] for n in IK_DOFS])
+        self.frame_tasks = {
+            arm: mink.FrameTask(
+                f"ee_{arm}", "site", position_cost=config.position_cost,
+                orientation_cost=config.orientation_cost,
+            )
+            for arm in cv.ARMS
+        }
+        posture_cost = np.zeros(m.nv)
+        for name in IK_DOFS:
+            dof = m.jnt_dofadr[m.joint(name).id]
+            group = name.split("_")[0]
+            posture_cost[dof] = {
+                "torso": config.torso_posture_cost, "head": config.head_posture_cost, "arm": config.arm_posture_cost
+            }[group]
+        self.posture_task = mink.PostureTask(m, cost=posture_cost)
+        velocities = {n: config.velocity_scale * m.actuator(n).ctrlrange[1] for n in IK_DOFS}
+        self.com_limit = ComTippingLimit(m, margin=config.com_margin, gain=config.com_rate / config.rate_hz)
+        self.acceleration_limit = AccelerationLimit(
+            m,
+            {
+                n: v / (config.torso_acceleration_time if n.startswith("torso") else config.arm_acceleration_time)
+                for n, v in velocities.items()
+            },
+        )
+        self.limits = [
+            mink.ConfigurationLimit(m, gain=0.9 / (config.torso_acceleration_time * config.rate_hz)),
+            mink.VelocityLimit(m, velocities),
+            mink.CollisionAvoidanceLimit(
+                m,
+                self_collision_pairs(m),
+                gain=config.collision_rate / config.rate_hz,
+                minimum_distance_from_collisions=config.collision_min_distance,
+                collision_detection_distance=config.collision_detection_distance,
+            ),
+            self.com_limit,
+        ]
+        #: Counters: solves, solves that needed the braking fallback, and solves that held (no solution).
+        self.solves = 0
+        self.braking_fallbacks = 0
+        self.failures = 0
+        self._velocity = np.zeros(m.nv)
+
+    def reset(self) -> None:
+        """Forget the previous velocity (the acceleration limit restarts from rest)."""
+        self.acceleration_limit.reset()
+
+    def solve(
+        self,
+        q: np.ndarray,
+        ee_targets: Mapping[str, tuple[np.ndarray, np.ndarray]],
+        posture: np.ndarray,
+        dt: float,
+    ) -> np.ndarray:
+        """Velocities (20,) of IK_DOFS that move configuration `q` toward the targets within `dt`.
+
+        Args:
+            q: IK-model configuration (nq,): the commanded robot configuration.
+            ee_targets: arm -> (position (3,), rotation (3, 3)) in the world frame.
+            posture: posture target (nq,): commanded torso and head, nominal arms.
+            dt: time step of the solve (s).
+        """
+        self.solves += 1
+        self.configuration.update(q)
+        for arm, (position, rotation) in ee_targets.items():
+            target = mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), position)
+            self.frame_tasks[arm].set_target(target)
+        self.posture_task.set_target(posture)
+        tasks = [*self.frame_tasks.values(), self.posture_task]
+        problem = mink.build_ik(self.configuration, tasks, dt, self.config.damping, self.limits)
+        bounds = self.acceleration_limit.compute_qp_inequalities(self.configuration, dt)
+        x = self._solve_reduced(problem, bounds)
+        if x is None:  # the acceleration bound conflicts with a safety limit: brake harder where needed
+            self.braking_fallbacks += 1
+            x = self._solve_reduced(problem, bounds, soft_weight=self.config.braking_weight)
+        if x is None:
+            self.failures += 1
+            x = np.zeros(len(self.free_dofs))
+        velocity = x / dt
+        self._velocity[self.free_dofs] = velocity
+        self.acceleration_limit.record(self._velocity)
+        return velocity
+
+    def _solve_reduced(
+        self, problem: qpsolvers.Problem, bounds: mink.Constraint, soft_weight: float | None = None
+    ) -> np.ndarray | None:
+        """Solve `problem` with the acceleration `bounds` over the free DoF only; None if no solution.
+
+        With `soft_weight` W the bounds get slack variables s >= 0 costing (W / 2) ||s||^2: the
+        acceleration limit then gives way only as much as the safety limits demand, per DoF.
+        """
+        free = self.free_dofs
+        n = len(free)
+        G = problem.G[:, free]
+        active = np.any(G != 0.0, axis=1)
+        G, h = G[active], problem.h[active]
+        P, c = problem.P[np.ix_(free, free)], problem.q[free]
+        G_acc = bounds.G[:, free]
+        if soft_weight is None:
+            G, h = np.vstack([G, G_acc]), np.hstack([h, bounds.h])
+        else:
+            eye, zeros = np.eye(n), np.zeros((len(G), n))
+            P = np.block([[P, np.zeros((n, n))], [np.zeros((n, n)), soft_weight * eye]])
+            c = np.concatenate([c, np.zeros(n)])
+            G = np.block([[G, zeros], [G_acc, -np.vstack([eye, eye])], [np.zeros((n, n)), -eye]])
+            h = np.concatenate([h, bounds.h, np.zeros(n)])
+        if self._sparse:
+            P, G = sparse.csc_matrix(P), sparse.csc_matrix(G)
+        reduced = qpsolvers.Problem(P, c, G, h)
+        with warnings.catch_warnings():  # an infeasible attempt is expected (see the fallbacks) and handled
+            warnings.simplefilter("ignore")
+            result = qpsolvers.solve_problem(reduced, solver=self.config.solver)
+        if not result.found or result.x is None or not np.all(np.isfinite(result.x)):
+            return None
+        return result.x[:n]
