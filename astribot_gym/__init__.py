@@ -22,3 +22,9 @@ register(
     entry_point="astribot_gym.envs.astribot_env:AstribotEnv",
     max_episode_steps=400,
 )
+
+from astribot_gym.tasks import TASKS  # noqa: E402  (a name table; no MuJoCo import)
+
+for _name in TASKS:
+    # Tasks truncate at their own time limit (TaskSpec.episode_seconds).
+    register(id=f"Astribot/{_name}-v0", entry_point="astribot_gym.tasks.task_env:TaskEnv", kwargs={"task": _name})

@@ -20,6 +20,19 @@ SCENE_XML = ASSET_DIR / "scene.xml"
 KEYFRAMES = ("home", "ready", "squat")
 
 
+def load_model(scene_xml: str | Path) -> mujoco.MjModel:
+    """Compile a scene that includes the robot as `astribot_s1/scene.xml` (or is the robot's own scene).
+
+    Task scenes live outside the robot's asset folder, so the robot files are served to MuJoCo's include
+    resolver by name.
+    """
+    robot_files = {
+        "astribot_s1/scene.xml": SCENE_XML.read_bytes(),
+        "astribot_s1/s1.xml": ROBOT_XML.read_bytes(),
+    }
+    return mujoco.MjModel.from_xml_path(str(scene_xml), assets=robot_files)
+
+
 class S1:
     """Index maps from the project's DoF names into `model` (which must contain s1.xml once).
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import tomllib
 from pathlib import Path
@@ -40,4 +41,19 @@ def test_wheel_ships_assets_and_tasks_inside_the_package(tmp_path):
     assert "astribot_gym/assets/astribot_s1/s1.xml" in names
     assert "astribot_gym/assets/astribot_s1/scene.xml" in names
     assert "astribot_gym/tasks/__init__.py" in names
+    assert "astribot_gym/tasks/assets/store_cat_food.xml" in names
     assert not any(n.startswith("tasks/") for n in names)
+    # the installed wheel (not the source tree) serves the tasks
+    target = tmp_path / "site"
+    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
+                   check=True, capture_output=True, timeout=300)
+    code = (
+        "import gymnasium as gym, astribot_gym\n"
+        "env = gym.make('Astribot/ThrowToy-v0', cameras=())\n"
+        "env.reset(seed=0)\n"
+        "print(astribot_gym.__file__, env.unwrapped.task.scene)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], env={**os.environ, "PYTHONPATH": str(target)}, cwd=tmp_path,
+                         check=True, capture_output=True, text=True, timeout=300).stdout
+    module, scene = out.split()
+    assert module.startswith(str(target)) and scene.startswith(str(target))

@@ -250,11 +250,11 @@ def test_large_ee_steps_are_clipped():
     c = u.controller
     start = c.commanded_ee_poses(u.data)["left"]
     action = c.hold_action(u.data)
-    action[7] = 5.0  # 5 m in one step: clipped to the 0.1 m step bound
+    action[7] = 5.0  # 5 m in one step: clipped to the 0.25 m step bound
     applied = c.step(u.data, action, u._advance)
-    assert applied[7] == pytest.approx(0.1)
+    assert applied[7] == pytest.approx(0.25)
     for _ in range(10):
         env.step(c.hold_action(u.data))
     moved = pm.delta(start, c.commanded_ee_poses(u.data)["left"], "ee_delta_ego")[:3]
-    np.testing.assert_allclose(moved, [0.1, 0.0, 0.0], atol=2e-3)
+    np.testing.assert_allclose(moved, [0.25, 0.0, 0.0], atol=2e-3)
     env.close()

@@ -18,12 +18,11 @@ from astribot_gym.robot import S1
 from astribot_gym.wbc import WholeBodyIK, WholeBodyIKConfig
 from astribot_gym.wbc.whole_body_ik import IK_DOFS
 
-#: Per-step bound on an end-effector translation delta (m): 2 m/s.
-MAX_EE_STEP = 0.1
-#: How far a stored end-effector target may lead the commanded pose (m, rad), and a torso target the
-#: commanded torso (rad): anti-windup for targets the IK cannot follow (unreachable, blocked, too fast).
-EE_TARGET_LEASH = (0.15, 0.5)
-TORSO_TARGET_LEASH = 0.3
+#: Per-step bound on an end-effector translation delta (m): 5 m/s relative to the base.
+MAX_EE_STEP = 0.25
+#: How far a stored end-effector target may lead the commanded pose (m, rad): anti-windup for targets
+#: the IK cannot follow (unreachable, blocked, too fast).
+EE_TARGET_LEASH = (0.3, 0.8)
 #: Reachable box for absolute end-effector positions in the base frame (m).
 EE_ABS_LOW = np.array([-0.6, -1.2, -0.3])
 EE_ABS_HIGH = np.array([1.4, 1.2, 2.3])
@@ -40,14 +39,14 @@ class EEController:
     `ee_delta_ego` (default), `ee_delta_base`, or `ee_abs` (pose in the base frame).
 
     Bounds (clipped, like the joint mode): base as in joint mode; torso deltas up to the torso velocity
-    limits times 50 ms; delta positions +-0.1 m per step, absolute positions within EE_ABS_LOW/HIGH;
+    limits times 50 ms; delta positions +-0.25 m per step, absolute positions within EE_ABS_LOW/HIGH;
     6-D rotation entries in [-1, 1] (decoded by Gram-Schmidt; a degenerate rotation raises ValueError);
     head within its joint range; grippers in [0, 1]. NaN / inf or a wrong shape raise ValueError.
 
     Execution: the controller keeps a target pose per arm and a torso target; deltas apply to these
-    targets (so replaying recorded actions reproduces the target trajectory exactly), and a target never
-    leads the commanded pose by more than EE_TARGET_LEASH (TORSO_TARGET_LEASH), so unreachable targets
-    do not wind up. Within a step the IK's targets move from the commanded pose to the new target along
+    targets (so replaying recorded actions reproduces the target trajectory exactly). A hand target never
+    leads the commanded pose by more than EE_TARGET_LEASH, so unreachable targets do not wind up; the
+    torso target stays within the joint ranges. Within a step the IK's targets move from the commanded pose to the new target along
     the SE(3) geodesic; the IK runs `rate_hz` times per
     second on the commanded configuration, and its joint velocities are the servo rates. The torso
     and head commands are posture targets (the head's a stiff one), approached by a `PostureReference`
@@ -102,7 +101,7 @@ class EEController:
         self._q = np.zeros(self.ik.model.nq)
         posture_dofs = cv.TORSO_DOFS + cv.HEAD_DOFS
         max_velocity = config.velocity_scale * np.array([model.actuator(n).ctrlrange[1] for n in posture_dofs])
-        times = np.array([config.torso_acceleration_time] * 4 + [config.arm_acceleration_time] * 2)
+        times = np.array([config.acceleration_time(n) for n in posture_dofs])
         self._posture_reference = PostureReference(max_velocity, max_velocity / times)
         self._posture_q = np.array([self.ik.qpos_adr[n] for n in posture_dofs])
         #: Target pose vector (base frame) per arm, and the torso target; set by `reset`.
@@ -175,7 +174,6 @@ class EEController:
 
         posture = self.commanded_configuration(data).copy()
         torso_goal = np.clip(self.torso_target + a[3:7], robot.servo_low[:4], robot.servo_high[:4])
-        torso_goal = np.clip(torso_goal, targets[3:7] - TORSO_TARGET_LEASH, targets[3:7] + TORSO_TARGET_LEASH)
         self.torso_target = torso_goal
         posture_goal = np.concatenate([torso_goal, a[25:27]])
         for name, value in self._nominal_arms.items():

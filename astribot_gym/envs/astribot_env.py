@@ -15,7 +15,7 @@ from astribot_gym import conventions as cv
 from astribot_gym.controllers import EEController, JointController
 from astribot_gym.pose_math import pose_to_vector
 from astribot_gym.rendering import CameraRenderer, Viewer
-from astribot_gym.robot import KEYFRAMES, SCENE_XML, S1
+from astribot_gym.robot import KEYFRAMES, SCENE_XML, S1, load_model
 from astribot_gym.wbc import WholeBodyIKConfig
 
 ACTION_MODES = ("joint", "ee")
@@ -79,7 +79,7 @@ class AstribotEnv(gym.Env):
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}")
         if init_keyframe not in KEYFRAMES:
             raise ValueError(f"init_keyframe must be one of {KEYFRAMES}, got {init_keyframe!r}")
-        self.model = mujoco.MjModel.from_xml_path(str(scene_xml))
+        self.model = load_model(scene_xml)
         if abs(self.model.opt.timestep - cv.PHYSICS_DT) > 1e-12:
             raise ValueError(f"{scene_xml} must use timestep {cv.PHYSICS_DT}, not {self.model.opt.timestep}")
         self.data = mujoco.MjData(self.model)
@@ -116,7 +116,10 @@ class AstribotEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, Any], dict[str, Any]]:
         super().reset(seed=seed)
-        self.robot.load_keyframe(self.data, self._init_keyframe)
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(self._init_keyframe).id)
+        self._initialize_episode()
+        self.robot.hold(self.data)
+        mujoco.mj_forward(self.model, self.data)
         self.controller.reset(self.data)
         return self._observation(), self._info()
 
@@ -125,7 +128,8 @@ class AstribotEnv(gym.Env):
         self._check_physics()
         if self._viewer is not None:
             self._viewer.sync()
-        return self._observation(), 0.0, False, False, self._info()
+        reward, terminated, truncated = self._evaluate()
+        return self._observation(), reward, terminated, truncated, self._info()
 
     def render(self) -> np.ndarray | None:
         if self.render_mode == "rgb_array":
@@ -181,6 +185,14 @@ class AstribotEnv(gym.Env):
         if self._camera_renderer is not None:
             obs["pixels"] = self._camera_renderer.render(self.data)
         return obs
+
+    def _initialize_episode(self) -> None:
+        """Hook: draw the episode's initial state into `self.data` (after the keyframe, before the
+        servos take hold). The empty room has nothing to randomize."""
+
+    def _evaluate(self) -> tuple[float, bool, bool]:
+        """Hook: (reward, terminated, truncated) after a step. The empty room has no task."""
+        return 0.0, False, False
 
     def _info(self) -> dict[str, Any]:
         return {"sim_time": self.data.time}

@@ -19,12 +19,14 @@ class WholeBodyIKConfig:
         arm_posture_cost: weight pulling the arms to the nominal posture (per rad), for redundancy.
         damping: Levenberg-Marquardt damping of the QP.
         velocity_scale: fraction of the joint velocity limits the IK may use.
-        torso_acceleration_time / arm_acceleration_time: time for a torso / arm joint to reach its
+        torso_acceleration_time / waist_acceleration_time / arm_acceleration_time: time for a torso
+            pitch joint (torso_1..3) / the waist yaw (torso_4) / an arm or head joint to reach its
             velocity limit from rest (s); sets the acceleration limits so the torso's effort limits are
             respected when it carries the upper body. Joint ranges are approached exponentially at a rate
             (1/s) the slowest of these decelerations can follow: 0.9 / torso_acceleration_time (mink
             ConfigurationLimit gain = rate / rate_hz), so braking at a joint limit never needs more.
         collision_min_distance / collision_detection_distance: self-collision margins (m).
+        floor_min_distance: distance kept between the arms (fingertips included) and the floor (m).
         collision_rate: how fast (1/s) two geoms may close their remaining gap: approach speed <=
             collision_rate * (distance - collision_min_distance); mink's per-solve gain is rate / rate_hz.
         com_margin: distance kept between the COM projection and the support polygon's edges (m).
@@ -43,10 +45,18 @@ class WholeBodyIKConfig:
     damping: float = 1e-4
     velocity_scale: float = 0.99
     torso_acceleration_time: float = 0.5
-    arm_acceleration_time: float = 0.15
+    waist_acceleration_time: float = 0.2
+    arm_acceleration_time: float = 0.06
     collision_min_distance: float = 0.03
+    floor_min_distance: float = 0.005
     collision_detection_distance: float = 0.08
     collision_rate: float = 5.0
     braking_weight: float = 1e4
     com_margin: float = 0.05
     com_rate: float = 3.0
+
+    def acceleration_time(self, dof: str) -> float:
+        """The acceleration time (s) that applies to DoF `dof`."""
+        if dof == "torso_4":
+            return self.waist_acceleration_time
+        return self.torso_acceleration_time if dof.startswith("torso") else self.arm_acceleration_time

@@ -14,9 +14,8 @@ HEAD_GEOMS = ("neck", "head")
 
 
 def self_collision_pairs(model: mujoco.MjModel) -> list[tuple[list[str], list[str]]]:
-    """Pairs of geom-name groups of the IK model: arm-arm (incl. gripper-gripper and the other shoulder), arm-torso,
-    arm-head, arm-base, each hand against its own upper arm and shoulder, and arm-floor when the model
-    has a geom named "floor".
+    """Pairs of geom-name groups of the IK model: arm-arm (incl. gripper-gripper and the other shoulder),
+    arm-torso, arm-head, arm-base, and each hand against its own upper arm and shoulder.
 
     The shoulder geoms overlap the chest by construction (an excluded contact pair in s1.xml), so they
     are only checked against the other arm and the own hand.
@@ -33,9 +32,12 @@ def self_collision_pairs(model: mujoco.MjModel) -> list[tuple[list[str], list[st
             (arm, ["base_shell"]),
             (names(side, HAND_GEOMS), names(side, SHOULDER_GEOMS + ("upper_arm",))),
         ]
-    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "floor") >= 0:
-        pairs += [(names(side, ARM_GEOMS), ["floor"]) for side in ("left", "right")]
     for group_a, group_b in pairs:
         for name in group_a + group_b:
             model.geom(name)  # raises KeyError for a missing geom
     return pairs
+
+
+def floor_pairs(model: mujoco.MjModel) -> list[tuple[list[str], list[str]]]:
+    """Both arms against the IK model's floor plane."""
+    return [([f"{side}_{g}" for g in ARM_GEOMS], ["floor"]) for side in ("left", "right")]

@@ -17,7 +17,7 @@ from astribot_gym.robot import ROBOT_XML
 from astribot_gym.wbc.acceleration_limit import AccelerationLimit
 from astribot_gym.wbc.com_tipping_limit import ComTippingLimit
 from astribot_gym.wbc.config import WholeBodyIKConfig
-from astribot_gym.wbc.self_collision import self_collision_pairs
+from astribot_gym.wbc.self_collision import floor_pairs, self_collision_pairs
 
 #: The DoF the IK moves: torso, head and both arms. Base and fingers are inputs.
 IK_DOFS = cv.TORSO_DOFS + cv.HEAD_DOFS + cv.ARM_DOFS["left"] + cv.ARM_DOFS["right"]
@@ -60,7 +60,7 @@ class WholeBodyIK:
     pulling torso and head to their commanded posture and the arms to a nominal posture, and LM damping,
     subject
     to mink's joint-range and velocity limits (fact-table limits), collision avoidance between the arm,
-    torso, head and base geoms, `ComTippingLimit` and `AccelerationLimit`. Base pose and fingers are
+    torso, head and base geoms and between the arms and the floor, `ComTippingLimit` and `AccelerationLimit`. Base pose and fingers are
     frozen at their given values, so the QP is reduced to the 20 free DoF before qpsolvers solves it.
     Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
     harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
@@ -98,10 +98,7 @@ class WholeBodyIK:
         self.com_limit = ComTippingLimit(m, margin=config.com_margin, gain=config.com_rate / config.rate_hz)
         self.acceleration_limit = AccelerationLimit(
             m,
-            {
-                n: v / (config.torso_acceleration_time if n.startswith("torso") else config.arm_acceleration_time)
-                for n, v in velocities.items()
-            },
+            {n: v / config.acceleration_time(n) for n, v in velocities.items()},
         )
         self.limits = [
             mink.ConfigurationLimit(m, gain=0.9 / (config.torso_acceleration_time * config.rate_hz)),
@@ -111,6 +108,13 @@ class WholeBodyIK:
                 self_collision_pairs(m),
                 gain=config.collision_rate / config.rate_hz,
                 minimum_distance_from_collisions=config.collision_min_distance,
+                collision_detection_distance=config.collision_detection_distance,
+            ),
+            mink.CollisionAvoidanceLimit(
+                m,
+                floor_pairs(m),
+                gain=config.collision_rate / config.rate_hz,
+                minimum_distance_from_collisions=config.floor_min_distance,
                 collision_detection_distance=config.collision_detection_distance,
             ),
             self.com_limit,

@@ -1,0 +1,42 @@
+"""Scripted experts: privileged policies that act only through the env's public action space."""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Iterator
+
+import gymnasium as gym
+import numpy as np
+
+from astribot_gym.tasks.skills import Skills
+
+
+class Expert(abc.ABC):
+    """A scripted expert: `plan` is a generator of actions built from the skill library.
+
+    It reads privileged simulation state (object poses) through `Skills` and returns actions of the
+    env's action space (the EE mode, in the env's representation). Small controlled noise (`noise`
+    times a per-episode random draw) varies grasp points, speeds and timings between demonstrations.
+    """
+
+    def __init__(self, noise: float = 1.0):
+        self.noise = noise
+        self._plan: Iterator[np.ndarray] | None = None
+        self.skills: Skills | None = None
+
+    def reset(self, env: gym.Env, seed: int | None = None) -> None:
+        """Start a new plan for the episode `env` was just reset to."""
+        self.skills = Skills(env.unwrapped, np.random.default_rng(seed), self.noise)
+        self._plan = self.plan(self.skills)
+
+    def act(self, observation: object = None) -> np.ndarray:
+        """The next action (holds still once the plan is over)."""
+        assert self._plan is not None and self.skills is not None, "call reset(env) first"
+        try:
+            return next(self._plan)
+        except StopIteration:
+            return self.skills.action()
+
+    @abc.abstractmethod
+    def plan(self, skills: Skills) -> Iterator[np.ndarray]:
+        """The episode's actions, built from `skills`."""

@@ -1,0 +1,131 @@
+"""The skill library the scripted experts are built from (end-effector space, privileged state).
+
+Every skill is a generator of 29-D EE actions in the env's action representation. Targets are poses in
+the robot's base frame (`pose_math` 9-vectors); a skill moves the controller's targets toward them at a
+bounded speed and ends when they are reached (and, when asked, tracked).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+
+import numpy as np
+
+from astribot_gym import conventions as cv
+from astribot_gym import pose_math as pm
+
+ARM_SLICES = {"left": slice(7, 16), "right": slice(16, 25)}
+
+
+def gripper_pose(position: np.ndarray, approach: np.ndarray, jaw: np.ndarray) -> np.ndarray:
+    """Pose vector for an end effector at `position` approaching along `approach` with the jaws closing
+    along `jaw` (made orthogonal to the approach)."""
+    z = np.asarray(approach, dtype=np.float64)
+    z = z / np.linalg.norm(z)
+    x = np.asarray(jaw, dtype=np.float64) - np.dot(jaw, z) * z
+    x = x / np.linalg.norm(x)
+    return pm.pose_to_vector(position, np.column_stack([x, np.cross(z, x), z]))
+
+
+class Skills:
+    """Building blocks of expert plans for one episode of a `TaskEnv` in EE action mode.
+
+    Holds the commands that persist between skills: gripper closures, head angles, base velocity.
+    `rng` and `noise` drive the documented expert diversity (`jitter`).
+    """
+
+    def __init__(self, env, rng: np.random.Generator, noise: float = 1.0):
+        if env.controller.__class__.__name__ != "EEController":
+            raise ValueError("experts act through the end-effector action mode (action_mode='ee')")
+        self.env = env
+        self.ctx = env.ctx
+        self.controller = env.controller
+        self.rng = rng
+        self.noise = noise
+        targets = env.robot.servo_targets(env.data)
+        self.grippers = targets[23:25].copy()
+        self.head = targets[7:9].copy()
+        self.base_velocity = np.zeros(3)
+
+    # ------------------------------------------------------------------------------------ primitives
+    def jitter(self, scale: float | np.ndarray, size: int | None = None) -> np.ndarray | float:
+        """Uniform noise in [-scale, scale] times the expert's noise level."""
+        return self.noise * self.rng.uniform(-1.0, 1.0, size) * scale
+
+    def action(
+        self, targets: Mapping[str, np.ndarray] | None = None, torso_delta: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The action moving the arm targets to `targets` (base frame) with the current persistent
+        commands (grippers, head, base velocity)."""
+        a = self.controller.hold_action(self.env.data)
+        representation = self.controller.representation
+        for arm, pose in (targets or {}).items():
+            a[ARM_SLICES[arm]] = pm.delta(self.controller.ee_targets[arm], pose, representation)
+        a[:3] = self.base_velocity
+        if torso_delta is not None:
+            a[3:7] = torso_delta
+        a[25:27] = self.head
+        a[27:29] = self.grippers
+        return a
+
+    def target(self, arm: str) -> np.ndarray:
+        """The controller's current target pose of `arm` (base frame)."""
+        return self.controller.ee_targets[arm].copy()
+
+    def tracking_error(self, arm: str) -> tuple[float, float]:
+        """Measured end-effector pose vs its target (m, rad)."""
+        start = cv.STATE_NAMES.index(f"ee_{arm}_x")
+        return pm.pose_error(self.env.state_vector()[start : start + 9], self.controller.ee_targets[arm])
+
+    # --------------------------------------------------------------------------------------- skills
+    def move(
+        self,
+        goals: Mapping[str, np.ndarray],
+        speed: float = 0.4,
+        angular_speed: float = 1.5,
+        torso: np.ndarray | None = None,
+        torso_speed: float = 0.6,
+        settle: tuple[float, float] | None = (0.01, 0.05),
+        timeout: float = 6.0,
+    ) -> Iterator[np.ndarray]:
+        """Move the arm targets to `goals` (base frame) at `speed` (m/s) / `angular_speed` (rad/s), and the
+        torso toward the posture `torso` at `torso_speed` (rad/s). Ends once the targets are there and,
+        unless `settle` is None, the hands track them within (m, rad)."""
+        dt = cv.CONTROL_DT
+        for _ in range(round(timeout / dt)):
+            step = {arm: pm.limit_distance(goal, self.target(arm), speed * dt, angular_speed * dt)
+                    for arm, goal in goals.items()}
+            delta = None
+            if torso is not None:
+                delta = np.clip(np.asarray(torso) - self.controller.torso_target, -torso_speed * dt, torso_speed * dt)
+            yield self.action(step, delta)
+            there = all(pm.pose_error(self.target(arm), goal) < (1e-4, 1e-3) for arm, goal in goals.items())
+            torso_there = torso is None or np.allclose(self.controller.torso_target, torso, atol=1e-3)
+            tracked = settle is None or all(
+                np.all(np.array(self.tracking_error(arm)) < settle) for arm in goals
+            )
+            if there and torso_there and tracked:
+                return
+
+    def grip(self, closures: Mapping[str, float], seconds: float = 0.3) -> Iterator[np.ndarray]:
+        """Set gripper closures (0 open, 1 closed) and wait `seconds`."""
+        for arm, closure in closures.items():
+            self.grippers[cv.ARMS.index(arm)] = closure
+        yield from self.wait(seconds)
+
+    def wait(self, seconds: float) -> Iterator[np.ndarray]:
+        for _ in range(max(1, round(seconds / cv.CONTROL_DT))):
+            yield self.action()
+
+    def look_at(self, point: np.ndarray) -> None:
+        """Point the head camera at a base-frame point (sets the persistent head command)."""
+        neck = np.array([0.0, 0.0, 1.4526 - 0.095])  # head pan/tilt centre above the base, torso upright
+        d = np.asarray(point) - neck
+        low, high = self.env.robot.servo_low[4:6], self.env.robot.servo_high[4:6]
+        self.head = np.clip([np.arctan2(d[1], d[0]), np.arctan2(-d[2], np.hypot(d[0], d[1]))], low, high)
+
+    def drive(self, velocity: np.ndarray, seconds: float) -> Iterator[np.ndarray]:
+        """Drive the base at a base-frame velocity (vx, vy, wz) for `seconds`, then stop."""
+        self.base_velocity = np.asarray(velocity, dtype=np.float64)
+        yield from self.wait(seconds)
+        self.base_velocity = np.zeros(3)

@@ -1,0 +1,215 @@
+"""StoreCatFood: lift a 2 kg bag of cat food off the floor with both arms, put it into a low cabinet and
+close the cabinet door (the paper's "store cat food").
+
+Task Description:
+    A 12 x 22 x 14 cm, 2 kg pouch of cat food stands on the floor in front of the robot; a low cabinet
+    (interior 40 x 44 x 36 cm, its floor 27 cm above the ground on a plinth) stands behind it with its door open toward
+    the robot. The robot must bend down, pinch the pouch's two top seams with both grippers, carry it
+    into the cabinet, let go, and swing the door shut.
+
+Randomizations:
+    - pouch x in [0.52, 0.62] m, y in [-0.04, 0.04] m, yaw in [-0.15, 0.15] rad;
+    - cabinet front face x in [1.20, 1.30] m, y in [-0.05, 0.05] m; door opening angle in [1.60, 1.85] rad;
+    - robot base x, y in [-0.03, 0.03] m, yaw in [-0.05, 0.05] rad; posture: the `ready` keyframe.
+
+Success Conditions:
+    1. store: the pouch lies entirely inside the cabinet, released and at rest, for 0.5 s (40 s budget;
+       fails if it is dropped on the floor after being lifted).
+    2. close_door: the door is within 0.1 rad of closed for 0.5 s with the pouch still inside (20 s
+       budget; fails if the pouch leaves the cabinet).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from astribot_gym import conventions as cv
+from astribot_gym.tasks import predicates as P
+from astribot_gym.tasks.context import TaskContext
+from astribot_gym.tasks.expert import Expert
+from astribot_gym.tasks.skills import Skills, gripper_pose
+from astribot_gym.tasks.spec import Protocol, Subtask, TaskSpec
+
+BAG, CABINET, DOOR = "cat_food", "cabinet", "door"
+INTERIOR = "cabinet_interior"
+SEAM_Y, SEAM_Z = 0.095, 0.095  # the seams' centre planes, from the pouch's centre
+CLOSED = 0.1
+
+
+def initialize(ctx: TaskContext, rng: np.random.Generator) -> None:
+    d, m = ctx.data, ctx.model
+    d.qpos[ctx.robot.qpos_adr[:3]] = [rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.05, 0.05)]
+    adr = m.jnt_qposadr[m.joint(BAG).id]
+    yaw = rng.uniform(-0.15, 0.15)
+    d.qpos[adr : adr + 7] = [rng.uniform(0.52, 0.62), rng.uniform(-0.04, 0.04), 0.07,
+                             np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+    # the cabinet is a fixed body: place it through the model (the same for every step of the episode)
+    m.body_pos[m.body(CABINET).id] = [rng.uniform(1.2, 1.3), rng.uniform(-0.05, 0.05), 0.0]
+    d.qpos[m.jnt_qposadr[m.joint(DOOR).id]] = rng.uniform(1.6, 1.85)
+
+
+def _store_progress(ctx: TaskContext) -> float:
+    reach = np.mean([np.linalg.norm(ctx.ee_position(a) - ctx.position(BAG)) for a in cv.ARMS])
+    inside = np.linalg.norm(ctx.position(BAG)[:2] - ctx.data.site_xpos[ctx.model.site(INTERIOR).id][:2])
+    return 0.3 * (1 - np.tanh(4 * reach)) + 0.7 * (1 - np.tanh(2 * inside))
+
+
+def _door_progress(ctx: TaskContext) -> float:
+    return 1.0 - min(ctx.joint(DOOR) / 1.6, 1.0)
+
+
+inside = P.InsideRegion(BAG, INTERIOR)
+
+SUBTASKS = (
+    Subtask(
+        name="store",
+        description="pick up the cat food and place it into the cabinet",
+        success=P.Sustained(P.All(inside, P.Released(BAG), P.Resting(BAG)), 0.5),
+        failure=P.Dropped(BAG),
+        time_budget=40.0,
+        progress=_store_progress,
+    ),
+    Subtask(
+        name="close_door",
+        description="close the cabinet door",
+        success=P.Sustained(P.All(P.JointBelow(DOOR, CLOSED), inside), 0.5),
+        failure=P.Not(inside),
+        time_budget=20.0,
+        progress=_door_progress,
+    ),
+)
+
+
+class StoreCatFoodExpert(Expert):
+    """Bend down, pinch both top seams (grippers pitched down, jaws across the seams), lift, drive to the cabinet,
+    lower the pouch inside, let go, back out, and sweep the door shut with the left hand."""
+
+    PITCH = 0.6  # gripper approach below horizontal (rad)
+
+    def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
+        p, r = s.ctx.pose_in_base(BAG)
+        forward, side = r[:, 0], r[:, 1]
+        approach = np.cos(self.PITCH) * forward - np.sin(self.PITCH) * np.array([0.0, 0.0, 1.0])
+        poses = {}
+        for arm, sign in (("left", 1.0), ("right", -1.0)):
+            point = p + sign * SEAM_Y * side + SEAM_Z * r[:, 2] + np.array([0.0, 0.0, lift])
+            poses[arm] = gripper_pose(point - offset * approach, approach, side)  # camera side up
+        return poses
+
+    def plan(self, s: Skills) -> Iterator[np.ndarray]:
+        s.look_at(s.ctx.pose_in_base(BAG)[0])
+        yield from self.approach_bag(s)
+        for _ in range(3):  # grasp, and retry if a seam was missed
+            yield from s.move(self.grasp_poses(s, offset=0.12, lift=0.1), speed=0.5, timeout=6.0,
+                              settle=(0.01, 0.05))
+            yield from s.move(self.grasp_poses(s, offset=0.0), speed=0.2, timeout=4.0, settle=(0.005, 0.05))
+            yield from s.grip({"left": 1.0, "right": 1.0}, seconds=0.4)
+            if all(s.ctx.pads_touching(BAG, arm) == 2 for arm in cv.ARMS):
+                break
+            yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.3)
+        held = {arm: s.target(arm) for arm in cv.ARMS}
+        lifted = {arm: pose + np.r_[0.0, 0.0, 0.34, np.zeros(6)] for arm, pose in held.items()}
+        yield from s.move(lifted, speed=0.25, timeout=4.0, settle=(0.02, 0.1))
+        yield from self.drive_to_cabinet(s)
+        yield from self.insert(s)
+        yield from self.close_door(s)
+
+    def approach_bag(self, s: Skills) -> Iterator[np.ndarray]:
+        """Base to where the pouch is 0.58 m ahead, centred (the grasp then stays within comfortable reach)."""
+        for _ in range(100):
+            bag = s.ctx.pose_in_base(BAG)[0]
+            error = np.array([bag[0] - 0.58, bag[1], 0.0])
+            if np.linalg.norm(error[:2]) < 0.01:
+                break
+            s.base_velocity = np.clip(1.5 * error, -0.3, 0.3)
+            yield s.action()
+        s.base_velocity = np.zeros(3)
+        yield from s.wait(0.3)
+
+    def drive_to_cabinet(self, s: Skills, standoff: float = 0.62, lateral: float = 0.0) -> Iterator[np.ndarray]:
+        """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the
+        right of its centre line."""
+        for _ in range(200):
+            cabinet = s.ctx.in_base(s.ctx.position(CABINET))
+            error = np.array([cabinet[0] - standoff, cabinet[1] - lateral, 0.0])  # cabinet seen `lateral` left
+            if np.linalg.norm(error[:2]) < 0.01:
+                break
+            s.base_velocity = np.clip(1.5 * error, -0.4, 0.4)
+            yield s.action()
+        s.base_velocity = np.zeros(3)
+        yield from s.wait(0.5)
+
+    def insert(self, s: Skills) -> Iterator[np.ndarray]:
+        cabinet = s.ctx.in_base(s.ctx.position(CABINET))
+        floor_z = -s.env.model.body("base").pos[2]
+        bag_p, _ = s.ctx.pose_in_base(BAG)
+        targets = {arm: s.target(arm) for arm in cv.ARMS}
+        # lower the pouch to just above the cabinet floor level, then slide it in, then set it down
+        goal_bottom = floor_z + 0.285
+        down = goal_bottom + 0.07 - bag_p[2]
+        depth = cabinet[0] + 0.13 - bag_p[0]
+        lowered = {a: t + np.r_[0.0, 0.0, down + 0.02, np.zeros(6)] for a, t in targets.items()}
+        yield from s.move(lowered, speed=0.2, timeout=4.0, settle=(0.02, 0.1))
+        inside = {a: t + np.r_[depth, 0.0, 0.0, np.zeros(6)] for a, t in lowered.items()}
+        yield from s.move(inside, speed=0.2, timeout=5.0, settle=(0.02, 0.1))
+        yield from s.move({a: t + np.r_[0.0, 0.0, -0.02, np.zeros(6)] for a, t in inside.items()}, speed=0.1,
+                          timeout=2.0, settle=None)
+        yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.5)
+        back = {a: t + np.r_[-depth - 0.05, 0.0, 0.05, np.zeros(6)] for a, t in inside.items()}
+        yield from s.move(back, speed=0.25, timeout=5.0, settle=(0.03, 0.2))
+
+    def close_door(self, s: Skills) -> Iterator[np.ndarray]:
+        """Tuck the arms, step right, reach over the door's top edge to its outer face and sweep it shut
+        (it swings above the base)."""
+        clear = gripper_pose([0.3, 0.3, 0.75], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+        tucked = gripper_pose([0.2, -0.4, 0.75], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+        # bend at the hip, not the ankle, and turn the waist left: the lower torso stays clear of the door
+        yield from s.move({"left": clear, "right": tucked}, speed=0.5, timeout=4.0, settle=(0.03, 0.2),
+                          torso=np.array([0.0, 0.0, 0.5, 0.3]))
+        # stand right of the centre line
+        yield from self.drive_to_cabinet(s, standoff=0.62, lateral=0.15)
+        yield from self.push_door(s, radius=0.35, down_to=-0.05)
+        yield from s.move({"left": clear}, speed=0.5, timeout=3.0, settle=None)
+        yield from s.wait(1.5)
+
+    def push_door(self, s: Skills, radius: float, down_to: float) -> Iterator[np.ndarray]:
+        """Sweep the left hand along the door's arc, `radius` from the hinge, on its outer face."""
+        base_z = s.env.model.body("base").pos[2]
+        hinge = s.ctx.in_base(s.ctx.position(DOOR))
+        z_push, z_over = 0.55 - base_z, 0.9 - base_z
+
+        def push_pose(angle: float, clearance: float, z: float) -> np.ndarray:
+            along = np.array([-np.sin(angle), -np.cos(angle), 0.0])
+            normal = np.array([-np.cos(angle), np.sin(angle), 0.0])
+            point = hinge + radius * along + (0.01 + clearance) * normal
+            point[2] = z
+            return gripper_pose(point, [0.0, 0.0, -1.0], normal)
+
+        angle = s.ctx.joint(DOOR)
+        s.look_at(hinge + np.array([-0.2, -0.2, 0.0]))
+        s.grippers[0] = 1.0  # a closed gripper is a slimmer pusher
+        lifted = s.target("left")
+        lifted[2] = z_over
+        yield from s.move({"left": lifted}, speed=0.5, timeout=4.0, settle=(0.03, 0.2))
+        yield from s.move({"left": push_pose(angle, 0.1, z_over)}, speed=0.5, timeout=4.0, settle=(0.02, 0.1))
+        yield from s.move({"left": push_pose(angle, 0.1, z_push)}, speed=0.3, timeout=4.0, settle=(0.02, 0.1))
+        while angle > down_to:
+            angle = min(angle, s.ctx.joint(DOOR) + 0.1) - 0.8 * cv.CONTROL_DT
+            yield s.action({"left": push_pose(max(angle, down_to), 0.03, z_push)})
+        yield from s.wait(0.2)
+        yield from s.move({"left": push_pose(down_to, 0.12, z_over)}, speed=0.4, timeout=3.0, settle=None)
+
+
+TASK = TaskSpec(
+    name="StoreCatFood",
+    instruction="pick up the cat food, place it into the cabinet and close the cabinet door",
+    scene=Path(__file__).resolve().parent / "assets" / "store_cat_food.xml",
+    subtasks=SUBTASKS,
+    initialize=initialize,
+    expert=StoreCatFoodExpert,
+    protocol=Protocol(demos=50, trials=20),
+    episode_seconds=60.0,
+)

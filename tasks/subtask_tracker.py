@@ -1,0 +1,56 @@
+"""Per-subtask status through an episode, the paper's way: in order, ending at the first failure."""
+
+from __future__ import annotations
+
+from astribot_gym.tasks.context import TaskContext
+from astribot_gym.tasks.spec import Subtask
+
+PENDING, SUCCESS, FAILED = "pending", "success", "failed"
+
+
+class SubtaskTracker:
+    """Walks the ordered subtasks: the active one is the first pending one.
+
+    Each `update` checks the active subtask: success moves on to the next (several may complete in one
+    step); failure, or its time budget running out, fails it and ends the episode.
+    """
+
+    def __init__(self, subtasks: tuple[Subtask, ...]):
+        self.subtasks = subtasks
+        self.status: dict[str, str] = {}
+        self.active = 0
+        self._started = 0.0
+
+    def reset(self, ctx: TaskContext) -> None:
+        self.status = {s.name: PENDING for s in self.subtasks}
+        self.active = 0
+        self._started = ctx.time
+
+    @property
+    def failed(self) -> bool:
+        return FAILED in self.status.values()
+
+    @property
+    def succeeded(self) -> bool:
+        return self.active == len(self.subtasks)
+
+    def update(self, ctx: TaskContext) -> None:
+        while not self.failed and self.active < len(self.subtasks):
+            subtask = self.subtasks[self.active]
+            if subtask.success(ctx):
+                self.status[subtask.name] = SUCCESS
+                self.active += 1
+                self._started = ctx.time
+                continue
+            overtime = ctx.time - self._started > subtask.time_budget + 1e-9
+            if overtime or (subtask.failure is not None and subtask.failure(ctx)):
+                self.status[subtask.name] = FAILED
+            break
+
+    def progress(self, ctx: TaskContext) -> float:
+        """Staged progress in [0, 1]: completed subtasks plus the active one's shaping, over the count."""
+        if self.succeeded:
+            return 1.0
+        subtask = self.subtasks[self.active]
+        partial = min(max(subtask.progress(ctx), 0.0), 1.0) if subtask.progress is not None else 0.0
+        return (self.active + partial) / len(self.subtasks)

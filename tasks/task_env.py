@@ -1,0 +1,73 @@
+"""`TaskEnv`: an AstribotEnv judged by a task's ordered subtasks."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from astribot_gym import conventions as cv
+from astribot_gym.envs.astribot_env import AstribotEnv
+from astribot_gym.tasks import get_task
+from astribot_gym.tasks.context import TaskContext
+from astribot_gym.tasks.spec import TaskSpec
+from astribot_gym.tasks.subtask_tracker import SubtaskTracker
+
+REWARD_TYPES = ("dense", "sparse")
+
+
+class TaskEnv(AstribotEnv):
+    """A task of the suite (`Astribot/<Task>-v0`): scene, randomized initial state, subtasks.
+
+    Episodes end (`terminated`) at the first subtask failure or when every subtask succeeded, and are
+    truncated at the task's time limit. `info` holds `subtasks` (name -> "pending" / "success" /
+    "failed"), `subtask_index` (the active subtask; its count once all succeeded) and `is_success`.
+
+    Rewards: "dense" (default) is the staged progress in [0, 1] each step, completed subtasks plus the
+    active one's shaping term over the number of subtasks; "sparse" is 1 on the step the task
+    succeeds, else 0.
+
+    Args:
+        task: a task name (e.g. "StoreCatFood") or a `TaskSpec`.
+        reward_type: "dense" or "sparse".
+        action_mode: "ee" (default for tasks) or "joint"; other keyword arguments as `AstribotEnv`.
+    """
+
+    def __init__(self, task: str | TaskSpec, *, reward_type: str = "dense", action_mode: str = "ee", **kwargs: Any):
+        self.task = get_task(task) if isinstance(task, str) else task
+        if reward_type not in REWARD_TYPES:
+            raise ValueError(f"reward_type must be one of {REWARD_TYPES}, got {reward_type!r}")
+        self.reward_type = reward_type
+        kwargs.setdefault("init_keyframe", self.task.init_keyframe)
+        super().__init__(self.task.scene, action_mode=action_mode, **kwargs)
+        self.ctx = TaskContext(self.model, self.data, self.robot)
+        self.tracker = SubtaskTracker(self.task.subtasks)
+        self.max_episode_steps = round(self.task.episode_seconds * cv.CONTROL_HZ)
+        self._steps = 0
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        obs, info = super().reset(seed=seed, options=options)
+        self.tracker.reset(self.ctx)
+        self._steps = 0
+        return obs, self._info()
+
+    def _initialize_episode(self) -> None:
+        self.ctx.reset()
+        self.task.initialize(self.ctx, self.np_random)
+
+    def _evaluate(self) -> tuple[float, bool, bool]:
+        self._steps += 1
+        self.tracker.update(self.ctx)
+        if self.reward_type == "dense":
+            reward = self.tracker.progress(self.ctx)
+        else:
+            reward = 1.0 if self.tracker.succeeded else 0.0
+        terminated = self.tracker.failed or self.tracker.succeeded
+        truncated = not terminated and self._steps >= self.max_episode_steps
+        return reward, terminated, truncated
+
+    def _info(self) -> dict[str, Any]:
+        info = super()._info()
+        if hasattr(self, "tracker") and self.tracker.status:
+            info["subtasks"] = dict(self.tracker.status)
+            info["subtask_index"] = self.tracker.active
+            info["is_success"] = self.tracker.succeeded
+        return info

@@ -1,0 +1,246 @@
+"""The task machinery and the first two tasks: contract, determinism, protocol, experts."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import astribot_gym
+from astribot_gym.tasks import TASKS, get_task
+from astribot_gym.tasks import predicates as P
+from astribot_gym.tasks.spec import Subtask
+from astribot_gym.tasks.task_env import TaskEnv
+
+gym.register_envs(astribot_gym)
+TASK_NAMES = sorted(TASKS)
+
+
+@pytest.mark.parametrize("name", TASK_NAMES)
+def test_task_env_passes_check_env(name):
+    env = gym.make(f"Astribot/{name}-v0", image_size=32).unwrapped
+    check_env(env, skip_render_check=True)
+    assert env.task is get_task(name)
+    env.close()
+
+
+@pytest.mark.parametrize("name", TASK_NAMES)
+def test_same_seed_same_episode_and_different_seeds_differ(name):
+    def first_obs(seed):
+        env = gym.make(f"Astribot/{name}-v0", image_size=32)
+        obs, info = env.reset(seed=seed)
+        qpos = env.unwrapped.data.qpos.copy()
+        obs2, *_ = env.step(env.unwrapped.hold_action())
+        env.close()
+        return obs, obs2, qpos, info
+
+    a, b, c = first_obs(7), first_obs(7), first_obs(8)
+    np.testing.assert_array_equal(a[2], b[2])
+    for x, y in ((a[0], b[0]), (a[1], b[1])):
+        np.testing.assert_array_equal(x["agent_pos"], y["agent_pos"])
+        np.testing.assert_array_equal(x["pixels"]["head"], y["pixels"]["head"])
+    assert not np.allclose(a[2], c[2])
+    assert a[3]["subtasks"] == {s.name: "pending" for s in get_task(name).subtasks}
+    assert a[3]["is_success"] is False and a[3]["subtask_index"] == 0
+
+
+def test_randomization_stays_in_documented_ranges():
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=()).unwrapped
+    for seed in range(20):
+        env.reset(seed=seed)
+        bag, cabinet = env.ctx.position("cat_food"), env.ctx.position("cabinet")
+        assert 0.52 <= bag[0] <= 0.62 and -0.04 <= bag[1] <= 0.04
+        assert 1.2 <= cabinet[0] <= 1.3 and -0.05 <= cabinet[1] <= 0.05
+        assert 1.6 <= env.ctx.joint("door") <= 1.85
+        assert np.all(np.abs(env.ctx.position("base")[:2]) <= 0.03)
+    env.close()
+    env = gym.make("Astribot/ThrowToy-v0", cameras=()).unwrapped
+    for seed in range(20):
+        env.reset(seed=seed)
+        toy = env.ctx.position("toy")
+        assert 0.5 <= toy[0] <= 0.65 and -0.25 <= toy[1] <= -0.05
+    env.close()
+
+
+def _spec_with(name: str, **changes):
+    return dataclasses.replace(get_task(name), **changes)
+
+
+def test_episode_terminates_at_the_first_failure():
+    never = lambda ctx: False  # noqa: E731
+    spec = _spec_with(
+        "ThrowToy",
+        subtasks=(Subtask("wait", "times out", success=never, time_budget=0.5), Subtask("later", "", success=never)),
+    )
+    env = TaskEnv(spec, cameras=())
+    env.reset(seed=0)
+    for step in range(1, 30):
+        _, reward, terminated, truncated, info = env.step(env.hold_action())
+        if terminated:
+            break
+    assert terminated and not truncated and step == 11
+    assert info["subtasks"] == {"wait": "failed", "later": "pending"} and info["is_success"] is False
+
+
+def test_episode_truncates_at_the_time_limit():
+    never = lambda ctx: False  # noqa: E731
+    spec = _spec_with("ThrowToy", subtasks=(Subtask("wait", "", success=never, time_budget=100),), episode_seconds=1.0)
+    env = TaskEnv(spec, cameras=())
+    env.reset(seed=0)
+    for step in range(1, 40):
+        _, _, terminated, truncated, info = env.step(env.hold_action())
+        if terminated or truncated:
+            break
+    assert truncated and not terminated and step == 20
+
+
+def test_success_order_rewards_and_termination():
+    always = lambda ctx: True  # noqa: E731
+    never = lambda ctx: False  # noqa: E731
+    spec = _spec_with("ThrowToy", subtasks=(Subtask("a", "", success=always), Subtask("b", "", success=never,
+                                                                                    progress=lambda ctx: 0.5)))
+    dense = TaskEnv(spec, cameras=())
+    dense.reset(seed=0)
+    _, reward, terminated, _, info = dense.step(dense.hold_action())
+    assert info["subtasks"] == {"a": "success", "b": "pending"} and info["subtask_index"] == 1
+    assert reward == pytest.approx(0.75) and not terminated
+    spec = _spec_with("ThrowToy", subtasks=(Subtask("a", "", success=always), Subtask("b", "", success=always)))
+    sparse = TaskEnv(spec, cameras=(), reward_type="sparse")
+    sparse.reset(seed=0)
+    _, reward, terminated, _, info = sparse.step(sparse.hold_action())
+    assert reward == 1.0 and terminated and info["is_success"]
+    with pytest.raises(ValueError, match="reward_type"):
+        TaskEnv(spec, cameras=(), reward_type="shaped")
+
+
+def test_unknown_task_raises():
+    with pytest.raises(ValueError, match="unknown task"):
+        get_task("MakeCoffee")
+
+
+@pytest.mark.parametrize("name", TASK_NAMES)
+def test_scenes_have_no_attachment_constraints_or_mocap(name):
+    env = gym.make(f"Astribot/{name}-v0", cameras=()).unwrapped
+    m = env.model
+    assert m.nmocap == 0
+    # the only equalities are the robot's own finger couplings
+    joints = {(m.joint(m.eq_obj1id[i]).name, m.joint(m.eq_obj2id[i]).name) for i in range(m.neq)}
+    assert joints == {("gripper_left_l", "gripper_left_r"), ("gripper_right_l", "gripper_right_r")}
+    env.close()
+
+
+@pytest.mark.parametrize("name", TASK_NAMES)
+def test_scripted_expert_solves_ten_seeds(name):
+    successes = []
+    for seed in range(10):
+        env = gym.make(f"Astribot/{name}-v0", cameras=())
+        obs, _ = env.reset(seed=seed)
+        expert = env.unwrapped.task.expert()
+        expert.reset(env, seed=seed)
+        while True:
+            obs, _, terminated, truncated, info = env.step(expert.act(obs))
+            if terminated or truncated:
+                break
+        successes.append(info["is_success"])
+        env.close()
+    assert sum(successes) >= 9, successes
+
+
+# ------------------------------------------------------------------ predicates on constructed states
+def _set_free(env, body: str, position, quat=(1.0, 0.0, 0.0, 0.0)) -> None:
+    m, d = env.model, env.data
+    adr = m.jnt_qposadr[m.body_jntadr[m.body(body).id]]
+    d.qpos[adr : adr + 7] = [*position, *quat]
+    dof = m.jnt_dofadr[m.body_jntadr[m.body(body).id]]
+    d.qvel[dof : dof + 6] = 0.0
+
+
+def _forward(env) -> None:
+    import mujoco
+
+    mujoco.mj_forward(env.model, env.data)
+    env.ctx.reset_contacts()
+
+
+@pytest.fixture
+def cat_food():
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=()).unwrapped
+    env.reset(seed=0)
+    yield env
+    env.close()
+
+
+def test_inside_region_distinguishes_inside_partly_inside_and_outside(cat_food):
+    env = cat_food
+    inside = P.InsideRegion("cat_food", "cabinet_interior")
+    cabinet = env.ctx.position("cabinet")
+    _set_free(env, "cat_food", cabinet + [0.2, 0.0, 0.34])
+    _forward(env)
+    assert inside(env.ctx)
+    _set_free(env, "cat_food", cabinet + [0.02, 0.0, 0.34])  # its back half sticks out of the front
+    _forward(env)
+    assert not inside(env.ctx)
+    _set_free(env, "cat_food", cabinet + [-0.5, 0.0, 0.07])
+    _forward(env)
+    assert not inside(env.ctx)
+
+
+def test_door_open_and_closed(cat_food):
+    env = cat_food
+    closed = P.JointBelow("door", 0.1)
+    adr = env.model.jnt_qposadr[env.model.joint("door").id]
+    env.data.qpos[adr] = 0.05
+    _forward(env)
+    assert closed(env.ctx)
+    env.data.qpos[adr] = 0.5
+    _forward(env)
+    assert not closed(env.ctx)
+
+
+@pytest.mark.parametrize("distance, beyond", [(1.9, False), (2.1, True)])
+def test_toy_landing_distance(distance, beyond):
+    env = gym.make("Astribot/ThrowToy-v0", cameras=()).unwrapped
+    env.reset(seed=0)
+    m, d, ctx = env.model, env.data, env.ctx
+    landing = P.Landing("toy")
+    far, near = P.LandedBeyond(landing, 2.0), P.LandedWithin(landing, 2.0)
+    # held: the toy between the right gripper's pads, high above the floor
+    ee = d.site_xpos[env.robot.ee_site_ids["right"]].copy()
+    jaw = d.site_xmat[env.robot.ee_site_ids["right"]].reshape(3, 3)[:, 0]
+    quat = np.zeros(4)
+    import mujoco
+
+    mujoco.mju_mat2Quat(quat, np.column_stack([jaw, np.cross([0, 0, 1.0], jaw), [0, 0, 1.0]]).ravel())
+    _set_free(env, "toy", ee, quat)
+    for finger in ("gripper_right_l", "gripper_right_r"):
+        d.qpos[m.jnt_qposadr[m.joint(finger).id]] = 0.0475 - 0.0195
+    _forward(env)
+    assert P.Grasped("toy", ("right",))(ctx)
+    assert landing.landing_distance(ctx) is None
+    # released in mid air
+    _set_free(env, "toy", [1.0, 0.0, 1.0])
+    _forward(env)
+    assert not far(ctx) and not near(ctx)
+    # first floor contact at the given distance from the base
+    base = ctx.position("base")
+    _set_free(env, "toy", [base[0] + distance, base[1], 0.0195])
+    _forward(env)
+    assert far(ctx) is beyond and near(ctx) is not beyond
+    # later floor contacts do not change the verdict
+    _set_free(env, "toy", [base[0] + 5.0, base[1], 0.0195])
+    _forward(env)
+    assert far(ctx) is beyond
+
+
+def test_sustained_and_dropped(cat_food):
+    env = cat_food
+    ctx = env.ctx
+    held_high = P.Dropped("cat_food", height=0.15)
+    assert not held_high(ctx)  # on the floor but never lifted
+    sustained = P.Sustained(lambda c: True, 0.5)
+    assert not sustained(ctx)
+    env.data.time += 0.5
+    assert sustained(ctx)
