@@ -85,13 +85,18 @@ SUBTASKS = (
 
 class StoreCatFoodExpert(Expert):
     """Bend down, pinch both top seams (grippers pitched down, jaws across the seams), lift, drive to the cabinet,
-    lower the pouch inside, let go, back out, and sweep the door shut with the left hand."""
+    lower the pouch inside, let go, back out, and sweep the door shut with the left hand.
+
+    Diversity: the pinch point along the seams is shifted by up to 1 cm (times the noise level)."""
+
+    grasp_shift = 0.0
 
     PITCH = 0.6  # gripper approach below horizontal (rad)
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
         forward, side = r[:, 0], r[:, 1]
+        p = p + self.grasp_shift * forward
         approach = np.cos(self.PITCH) * forward - np.sin(self.PITCH) * np.array([0.0, 0.0, 1.0])
         poses = {}
         for arm, sign in (("left", 1.0), ("right", -1.0)):
@@ -100,6 +105,7 @@ class StoreCatFoodExpert(Expert):
         return poses
 
     def plan(self, s: Skills) -> Iterator[np.ndarray]:
+        self.grasp_shift = float(s.jitter(0.01))  # where along the seams to pinch (m)
         s.look_at(s.ctx.pose_in_base(BAG)[0])
         yield from self.approach_bag(s)
         for _ in range(3):  # grasp, and retry if a seam was missed

@@ -78,8 +78,10 @@ SUBTASKS = (
 
 
 class ThrowToyExpert(Expert):
-    """Right hand: top-down grasp of the toy from a bent-over posture, lift, wind up, and an overhand-free
-    forward swing along a 45 degree line with release near peak speed."""
+    """Right hand: top-down grasp of the toy from a bent-over posture, lift, then a spin throw.
+
+    Diversity (times the noise level): grasp point within 1 cm, wind-up angle within 0.05 rad, release
+    angle within 0.05 rad."""
 
     def plan(self, s: Skills) -> Iterator[np.ndarray]:
         p_toy, r_toy = s.ctx.pose_in_base(TOY)

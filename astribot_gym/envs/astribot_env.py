@@ -102,6 +102,8 @@ class AstribotEnv(gym.Env):
         self._frame_renderer: CameraRenderer | None = None
         self._viewer: Viewer | None = None
         self._state = np.zeros(len(cv.STATE_NAMES))
+        #: The last action as executed: validated and clipped to the action space.
+        self.applied_action = np.zeros(self.action_space.shape)
         self._bad_qacc = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
 
         obs_spaces: dict[str, spaces.Space] = {"agent_pos": self._state_space()}
@@ -124,7 +126,7 @@ class AstribotEnv(gym.Env):
         return self._observation(), self._info()
 
     def step(self, action: object) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
-        self.controller.step(self.data, action, self._advance)
+        self.applied_action = self.controller.step(self.data, action, self._advance)
         self._check_physics()
         if self._viewer is not None:
             self._viewer.sync()

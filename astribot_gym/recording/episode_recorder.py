@@ -1,0 +1,82 @@
+"""Run a task's scripted expert for one episode and record every frame in the dataset schema."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from astribot_gym import conventions as cv
+from astribot_gym import pose_math as pm
+from astribot_gym.recording.schema import ACTION_COLUMNS
+
+ARM_SLICES = {"left": slice(7, 16), "right": slice(16, 25)}
+
+
+@dataclass
+class EpisodeRecord:
+    """One recorded episode: frames (dicts keyed by dataset feature) and its outcome."""
+
+    task: str
+    seed: int
+    instruction: str
+    frames: list[dict[str, np.ndarray]] = field(default_factory=list)
+    success: bool = False
+    subtasks: dict[str, str] = field(default_factory=dict)
+
+
+def actions_of_step(env, targets_before: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Every representation of the step `env` just executed (env: a TaskEnv in EE mode).
+
+    The EE columns differ only in the arm blocks: the applied `ee_delta_ego` deltas, the same motion of
+    the controller's targets expressed in the base frame, and the targets themselves. The joint column
+    is the base velocity plus the servo targets the step ended at.
+    """
+    applied = env.applied_action
+    targets_after = env.controller.ee_targets
+    out = {}
+    for representation in cv.EE_REPRESENTATIONS:
+        a = applied.copy()
+        if representation != env.controller.representation:
+            for arm, block in ARM_SLICES.items():
+                a[block] = pm.delta(targets_before[arm], targets_after[arm], representation)
+        out[ACTION_COLUMNS[representation]] = a.astype(np.float32)
+    joint = np.concatenate([applied[:3], env.robot.servo_targets(env.data)[3:]])
+    out[ACTION_COLUMNS["joint"]] = joint.astype(np.float32)
+    return out
+
+
+def record_episode(
+    task: str,
+    seed: int,
+    image_size: tuple[int, int] = (224, 224),
+    cameras: tuple[str, ...] = cv.CAMERAS,
+    noise: float = 1.0,
+) -> EpisodeRecord:
+    """Roll out the expert of `task` from `seed` (EE mode, `ee_delta_ego`) and record each frame:
+    the observation before the step, every representation of the step's action, the active subtask."""
+    env = gym.make(f"Astribot/{task}-v0", cameras=cameras, image_size=image_size, action_mode="ee",
+                   action_representation="ee_delta_ego")
+    u = env.unwrapped
+    try:
+        obs, info = env.reset(seed=seed)
+        expert = u.task.expert(noise=noise)
+        expert.reset(env, seed=seed)
+        record = EpisodeRecord(task=task, seed=seed, instruction=u.task.instruction)
+        while True:
+            frame = {f"observation.images.{c}": obs["pixels"][c] for c in cameras}
+            frame["observation.state"] = obs["agent_pos"]
+            frame["subtask_index"] = np.array([info["subtask_index"]], dtype=np.int64)
+            frame["episode_seed"] = np.array([seed], dtype=np.int64)
+            before = {arm: pose.copy() for arm, pose in u.controller.ee_targets.items()}
+            obs, _, terminated, truncated, info = env.step(expert.act(obs))
+            frame.update(actions_of_step(u, before))
+            record.frames.append(frame)
+            if terminated or truncated:
+                break
+        record.success = bool(info["is_success"])
+        record.subtasks = dict(info["subtasks"])
+        return record
+    finally:
+        env.close()
