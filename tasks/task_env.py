@@ -43,6 +43,11 @@ class TaskEnv(AstribotEnv):
         self.max_episode_steps = round(self.task.episode_seconds * cv.CONTROL_HZ)
         self._steps = 0
 
+    @property
+    def task_description(self) -> str:
+        """The task's language instruction (what LeRobot's evaluation passes to language policies)."""
+        return self.task.instruction
+
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         obs, info = super().reset(seed=seed, options=options)
         self.tracker.reset(self.ctx)

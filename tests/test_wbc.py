@@ -200,8 +200,35 @@ def test_com_limit_stops_a_forward_lean():
     assert ik.failures == 0
 
 
+
+def test_hands_driven_into_each_other_stop_at_the_collision_margin():
+    """Both hands commanded through each other at full speed: the gap closes gradually and stops at the
+    margin (the collision bound has the right units: a fraction of the gap per solve, not per second)."""
+    config = WholeBodyIKConfig()
+    ik = WholeBodyIK(config)
+    m = ik.model
+    q = m.key_qpos[m.key("ready").id].copy()
+    ik.configuration.update(q)
+    data = ik.configuration.data
+    hands = [m.geom(f"{arm}_gripper_envelope").id for arm in cv.ARMS]
+    rot = {arm: ik.configuration.get_transform_frame_to_world(f"ee_{arm}", "site").rotation().as_matrix()
+           for arm in cv.ARMS}
+    # Each hand aims 0.1 m past the midline, into the other.
+    targets = {"left": (np.array([0.55, -0.1, 1.0]), rot["left"]), "right": (np.array([0.55, 0.1, 1.0]), rot["right"])}
+    gaps = []
+    for _ in range(300):
+        v = ik.solve(q, targets, q, 1.0 / config.rate_hz)
+        q[ik.free_qpos] += v / config.rate_hz
+        ik.configuration.update(q)
+        gaps.append(mujoco.mj_geomDistance(m, data, hands[0], hands[1], 1.0, None))
+    assert min(gaps) > config.collision_guard_distance - 1e-6
+    assert gaps[-1] < config.collision_min_distance + 0.01  # it was the collision limit that stopped them
+    assert ik.failures == 0
+
 def test_solvers_agree():
-    solutions = {}
+    """daqp (active set) and clarabel (interior point) move both end effectors the same way; the
+    joint solutions may differ along the arms' redundant, almost cost-free null-space direction."""
+    reached = {}
     for solver in ("daqp", "clarabel"):
         ik = WholeBodyIK(WholeBodyIKConfig(solver=solver))
         m = ik.model
@@ -211,9 +238,13 @@ def test_solvers_agree():
         target = (frame.translation() + [0.3, -0.25, 0.1], frame.rotation().as_matrix())
         right = ik.configuration.get_transform_frame_to_world("ee_right", "site")
         hold = (right.translation(), right.rotation().as_matrix())
-        solutions[solver] = ik.solve(q, {"left": target, "right": hold}, q, 0.01)
-    # an interior-point and an active-set solver: the same solution to the interior point's tolerance
-    np.testing.assert_allclose(solutions["daqp"], solutions["clarabel"], atol=1e-2)
+        v = ik.solve(q, {"left": target, "right": hold}, q, 0.01)
+        q[ik.free_qpos] += v * 0.01
+        ik.configuration.update(q)
+        reached[solver] = [ik.configuration.get_transform_frame_to_world(f"ee_{arm}", "site") for arm in cv.ARMS]
+    for a, b in zip(reached["daqp"], reached["clarabel"]):
+        np.testing.assert_allclose(a.translation(), b.translation(), atol=1e-4)  # 0.1 mm
+        np.testing.assert_allclose(a.rotation().as_matrix(), b.rotation().as_matrix(), atol=1e-3)
 
 
 def test_unknown_solver_raises():

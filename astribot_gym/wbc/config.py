@@ -25,10 +25,16 @@ class WholeBodyIKConfig:
             respected when it carries the upper body. Joint ranges are approached exponentially at a rate
             (1/s) the slowest of these decelerations can follow: 0.9 / torso_acceleration_time (mink
             ConfigurationLimit gain = rate / rate_hz), so braking at a joint limit never needs more.
-        collision_min_distance / collision_detection_distance: self-collision margins (m).
+        collision_min_distance / collision_detection_distance: self-collision margins (m). A pair
+            entering the detection distance may approach at collision_rate * (detection - min), so
+            the band has to leave the arms room to brake from full speed.
+        collision_guard_distance: the true self-collision distance no IK step may end below (m), kept by
+            `CollisionStepGuard` where the linearized limit is not enough (boxes pressed together).
         floor_min_distance: distance kept between the arms (fingertips included) and the floor (m).
         collision_rate: how fast (1/s) two geoms may close their remaining gap: approach speed <=
-            collision_rate * (distance - collision_min_distance); mink's per-solve gain is rate / rate_hz.
+            collision_rate * (distance - collision_min_distance). mink bounds a solve's displacement by
+            gain * gap / dt, so the gain passed to it is collision_rate / rate_hz**2 (a closing of
+            collision_rate / rate_hz of the gap per solve).
         com_margin: distance kept between the COM projection and the support polygon's edges (m).
         braking_weight: cost of exceeding the acceleration limit (per rad of displacement, squared)
             when a safety limit needs more deceleration than it allows.
@@ -49,8 +55,9 @@ class WholeBodyIKConfig:
     arm_acceleration_time: float = 0.06
     collision_min_distance: float = 0.03
     floor_min_distance: float = 0.005
-    collision_detection_distance: float = 0.08
-    collision_rate: float = 5.0
+    collision_detection_distance: float = 0.2
+    collision_guard_distance: float = 0.025
+    collision_rate: float = 20.0
     braking_weight: float = 1e4
     com_margin: float = 0.05
     com_rate: float = 3.0

@@ -15,6 +15,7 @@ from scipy import sparse
 from astribot_gym import conventions as cv
 from astribot_gym.robot import ROBOT_XML
 from astribot_gym.wbc.acceleration_limit import AccelerationLimit
+from astribot_gym.wbc.collision_step_guard import CollisionStepGuard
 from astribot_gym.wbc.com_tipping_limit import ComTippingLimit
 from astribot_gym.wbc.config import WholeBodyIKConfig
 from astribot_gym.wbc.self_collision import floor_pairs, self_collision_pairs
@@ -65,7 +66,8 @@ class WholeBodyIK:
     Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
     harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
     limit needs brake harder; if that fails too, the step returns zero velocity (hold) and counts a
-    failure.
+    failure. Last, `CollisionStepGuard` shortens the step if the true (nonlinear) self-collision
+    distances would end below `collision_guard_distance`.
     """
 
     def __init__(self, config: WholeBodyIKConfig = WholeBodyIKConfig(), model: mujoco.MjModel | None = None):
@@ -100,20 +102,22 @@ class WholeBodyIK:
             m,
             {n: v / config.acceleration_time(n) for n, v in velocities.items()},
         )
+        self_collision = mink.CollisionAvoidanceLimit(
+            m,
+            self_collision_pairs(m),
+            gain=config.collision_rate / config.rate_hz**2,
+            minimum_distance_from_collisions=config.collision_min_distance,
+            collision_detection_distance=config.collision_detection_distance,
+        )
+        self.collision_guard = CollisionStepGuard(m, self_collision.geom_id_pairs, config.collision_guard_distance)
         self.limits = [
             mink.ConfigurationLimit(m, gain=0.9 / (config.torso_acceleration_time * config.rate_hz)),
             mink.VelocityLimit(m, velocities),
-            mink.CollisionAvoidanceLimit(
-                m,
-                self_collision_pairs(m),
-                gain=config.collision_rate / config.rate_hz,
-                minimum_distance_from_collisions=config.collision_min_distance,
-                collision_detection_distance=config.collision_detection_distance,
-            ),
+            self_collision,
             mink.CollisionAvoidanceLimit(
                 m,
                 floor_pairs(m),
-                gain=config.collision_rate / config.rate_hz,
+                gain=config.collision_rate / config.rate_hz**2,
                 minimum_distance_from_collisions=config.floor_min_distance,
                 collision_detection_distance=config.collision_detection_distance,
             ),
@@ -160,7 +164,9 @@ class WholeBodyIK:
         if x is None:
             self.failures += 1
             x = np.zeros(len(self.free_dofs))
-        velocity = x / dt
+        step = np.zeros(self.model.nv)
+        step[self.free_dofs] = x
+        velocity = x * self.collision_guard.step_fraction(self.configuration.q, step) / dt
         self._velocity[self.free_dofs] = velocity
         self.acceleration_limit.record(self._velocity)
         return velocity
