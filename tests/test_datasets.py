@@ -21,15 +21,7 @@ from astribot_gym.recording import ACTION_COLUMNS, dataset_features  # noqa: E40
 from astribot_gym.tasks import get_task  # noqa: E402
 from lerobot_policy_duocore.data import collect, replay  # noqa: E402
 
-REPO = "astribot/ThrowToy"
-os.environ["HF_HUB_OFFLINE"] = "1"
-
-
-@pytest.fixture(scope="module")
-def tiny_dataset(tmp_path_factory) -> Path:
-    root = tmp_path_factory.mktemp("datasets") / "ThrowToy"
-    collect.main(["--task", "ThrowToy", "--episodes", "2", "--resolution", "48", "--root", str(root), "--workers", "2"])
-    return root
+from conftest import TINY_REPO as REPO  # noqa: E402
 
 
 def test_dataset_loads_offline_with_the_schema(tiny_dataset):

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import av
+import pytest
 
 from astribot_gym.demo import main as demo_main
 
@@ -43,3 +44,14 @@ def test_ik_speed_benchmark_writes_json(tmp_path):
     results = json.loads(out.read_text())["solvers"]
     assert set(results) == {"daqp", "clarabel"}
     assert all(r["median_ms"] > 0 and r["solves"] > 0 for r in results.values())
+
+
+@pytest.mark.slow
+def test_policy_speed_benchmark_writes_json(tmp_path):
+    out = tmp_path / "policy_speed.json"
+    cmd = [sys.executable, str(ROOT / "benchmarks" / "policy_speed.py"), "--repeats", "1", "--train-steps", "1",
+           "--output", str(out)]
+    subprocess.run(cmd, check=True, capture_output=True, timeout=600)
+    results = json.loads(out.read_text())["policies"]
+    assert set(results) == {"duocore (paper size)", "duocore (cpu preset)", "lerobot diffusion"}
+    assert all(r["chunk_latency_ms_median"] > 0 and r["train_samples_per_s"] > 0 for r in results.values())

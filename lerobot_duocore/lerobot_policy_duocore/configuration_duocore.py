@@ -1,0 +1,211 @@
+"""DuoCore-WB configuration: the paper's whole-body diffusion-transformer policy (`--policy.type=duocore`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from lerobot.configs import FeatureType, NormalizationMode, PolicyFeature
+from lerobot.configs.policies import PreTrainedConfig
+from lerobot.optim.optimizers import AdamWConfig
+from lerobot.optim.schedulers import DiffuserSchedulerConfig
+from lerobot.utils.constants import ACTION, OBS_STATE
+
+from astribot_gym.conventions import ACTION_REPRESENTATIONS
+from astribot_gym.recording.schema import ACTION_COLUMNS
+
+#: Model sizes per preset. "paper": the paper's widths at 224x224 (49 tokens per camera, 148 in all
+#: with three cameras and the state token); the paper gives no depths: ours are 4 encoder layers (run
+#: once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 112x112 images (16 tokens
+#: per camera), a narrower, shallower transformer, for training and tests on a CPU.
+PRESETS: dict[str, dict[str, int | None]] = {
+    "paper": {
+        "image_size": None,
+        "dim_model": 384,
+        "n_heads": 6,
+        "dim_feedforward": 1536,
+        "n_encoder_layers": 4,
+        "n_decoder_layers": 3,
+    },
+    "cpu": {
+        "image_size": 112,
+        "dim_model": 128,
+        "n_heads": 4,
+        "dim_feedforward": 512,
+        "n_encoder_layers": 2,
+        "n_decoder_layers": 2,
+    },
+}
+
+#: ResNet-small (four stages of two residual blocks) downsamples by 32: 224 -> 7x7 tokens.
+BACKBONE_STRIDE = 32
+BACKBONE_CHANNELS = 512
+INFERENCE_SCHEDULERS = ("DDIM", "DDPM")
+
+
+@PreTrainedConfig.register_subclass("duocore")
+@dataclass
+class DuoCoreConfig(PreTrainedConfig):
+    """DuoCore-WB: RGB views + robot state -> a chunk of whole-body actions by conditional denoising.
+
+    Architecture (paper, "Model Architecture"): each camera image goes through a ResNet-small (the
+    ResNet-18 layout, no pretrained weights) to a (H/32)x(W/32)x512 map, a 1x1 conv to `dim_model` and
+    one token per cell, plus a learnable positional embedding table per camera (one vector per cell:
+    it marks both the cell and the camera); the state is one linear token plus a learnable modality
+    embedding. All tokens go through a transformer encoder. The denoiser embeds the noisy action
+    chunk linearly, adds a fixed sinusoidal timestep embedding per chunk position and the embedded
+    diffusion step, and runs a transformer decoder that cross-attends to the encoded tokens; a
+    linear layer maps back to the action dimension. Training: DDPM with epsilon-prediction MSE.
+    Inference: DDIM or DDPM with `num_inference_steps` steps.
+
+    Size fields left at None are filled from `PRESETS[preset]`; explicit values win.
+
+    Args (beyond LeRobot's `PreTrainedConfig`):
+        preset: "paper" (default, GPU) or "cpu".
+        action_representation: which dataset column the policy learns and outputs
+            (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
+            `action`), "ee_delta_base", "ee_abs" or "joint".
+        chunk_size: actions predicted per inference (32 = 1.6 s at 20 Hz).
+        n_action_steps: actions executed from each chunk before the next inference.
+        image_size: square size images are resized to before the backbone (None: as recorded).
+        use_group_norm: GroupNorm instead of BatchNorm in the backbone, for very small batches (measured
+            here: BatchNorm with channels-last convolutions runs the backbone 2x faster on CPU).
+        dim_model / n_heads / dim_feedforward / n_encoder_layers / n_decoder_layers / dropout:
+            transformer sizes.
+        num_train_timesteps / beta_schedule / beta_start / beta_end: the DDPM noise schedule.
+        clip_sample / clip_sample_range: clip the denoised chunk (actions are normalized to [-1, 1]).
+        inference_scheduler / num_inference_steps: the sampler used by `predict_action_chunk`.
+        do_mask_loss_for_padding: leave out the copy-padded steps past an episode's end.
+    """
+
+    preset: str = "paper"
+    action_representation: str = "ee_delta_ego"
+
+    n_obs_steps: int = 1
+    chunk_size: int = 32
+    n_action_steps: int = 16
+
+    normalization_mapping: dict[str, NormalizationMode] = field(
+        default_factory=lambda: {
+            "VISUAL": NormalizationMode.MEAN_STD,
+            "STATE": NormalizationMode.MIN_MAX,
+            "ACTION": NormalizationMode.MIN_MAX,
+        }
+    )
+
+    image_size: int | None = None
+    use_group_norm: bool = False
+    dim_model: int | None = None
+    n_heads: int | None = None
+    dim_feedforward: int | None = None
+    n_encoder_layers: int | None = None
+    n_decoder_layers: int | None = None
+    dropout: float = 0.1
+
+    num_train_timesteps: int = 100
+    beta_schedule: str = "squaredcos_cap_v2"
+    beta_start: float = 0.0001
+    beta_end: float = 0.02
+    clip_sample: bool = True
+    clip_sample_range: float = 1.0
+    inference_scheduler: str = "DDIM"
+    num_inference_steps: int = 10
+    do_mask_loss_for_padding: bool = True
+
+    optimizer_lr: float = 1e-4
+    optimizer_betas: tuple[float, float] = (0.9, 0.999)
+    optimizer_eps: float = 1e-8
+    optimizer_weight_decay: float = 1e-4
+    optimizer_grad_clip_norm: float = 10.0
+    scheduler_name: str = "cosine"
+    scheduler_warmup_steps: int = 500
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.preset not in PRESETS:
+            raise ValueError(f"unknown preset {self.preset!r}; expected one of {sorted(PRESETS)}")
+        for name, value in PRESETS[self.preset].items():
+            if getattr(self, name) is None:
+                setattr(self, name, value)
+        if self.action_representation not in ACTION_REPRESENTATIONS:
+            raise ValueError(
+                f"unknown action_representation {self.action_representation!r}; "
+                f"expected one of {ACTION_REPRESENTATIONS}"
+            )
+        if self.n_obs_steps != 1:
+            raise ValueError("DuoCore-WB conditions on the current observation only: n_obs_steps must be 1")
+        if not 1 <= self.n_action_steps <= self.chunk_size:
+            raise ValueError(
+                f"n_action_steps ({self.n_action_steps}) must be in [1, chunk_size={self.chunk_size}]"
+            )
+        if self.dim_model % self.n_heads:
+            raise ValueError(f"dim_model ({self.dim_model}) must be divisible by n_heads ({self.n_heads})")
+        if self.image_size is not None and self.image_size < BACKBONE_STRIDE:
+            raise ValueError(f"image_size must be at least {BACKBONE_STRIDE} (the backbone's stride)")
+        if self.inference_scheduler not in INFERENCE_SCHEDULERS:
+            raise ValueError(
+                f"unknown inference_scheduler {self.inference_scheduler!r}; expected one of {INFERENCE_SCHEDULERS}"
+            )
+        if not 1 <= self.num_inference_steps <= self.num_train_timesteps:
+            raise ValueError(
+                f"num_inference_steps must be in [1, num_train_timesteps={self.num_train_timesteps}]"
+            )
+
+    @property
+    def action_column(self) -> str:
+        """The dataset column holding this policy's training targets."""
+        return ACTION_COLUMNS[self.action_representation]
+
+    def tokens_per_camera(self, image_shape: tuple[int, ...]) -> int:
+        """Condition tokens from one (C, H, W) image: one per backbone output cell."""
+        height, width = (self.image_size, self.image_size) if self.image_size else image_shape[1:]
+        return -(-height // BACKBONE_STRIDE) * -(-width // BACKBONE_STRIDE)
+
+    @property
+    def n_condition_tokens(self) -> int:
+        """Camera tokens of every view plus the state token (148 for three 224x224 views)."""
+        return sum(self.tokens_per_camera(ft.shape) for ft in self.image_features.values()) + 1
+
+    def validate_features(self) -> None:
+        """Checks the inputs and keeps only the configured action column as the `action` output."""
+        if not self.image_features:
+            raise ValueError("DuoCore-WB needs at least one camera ('observation.images.<camera>') input")
+        shapes = {ft.shape for ft in self.image_features.values()}
+        if len(shapes) > 1:
+            raise ValueError(f"all camera images must have the same shape, got {sorted(shapes)}")
+        if self.robot_state_feature is None:
+            raise ValueError(f"DuoCore-WB needs the '{OBS_STATE}' input")
+        column = self.action_column
+        if column in self.output_features:
+            shape = self.output_features[column].shape
+        elif set(self.output_features) == {ACTION}:  # a saved config: already reduced
+            shape = self.output_features[ACTION].shape
+        else:
+            raise ValueError(
+                f"action_representation {self.action_representation!r} trains on the dataset column "
+                f"{column!r}, which the dataset lacks (its action columns: {sorted(self.output_features)})"
+            )
+        self.output_features = {ACTION: PolicyFeature(type=FeatureType.ACTION, shape=tuple(shape))}
+
+    def get_optimizer_preset(self) -> AdamWConfig:
+        return AdamWConfig(
+            lr=self.optimizer_lr,
+            betas=self.optimizer_betas,
+            eps=self.optimizer_eps,
+            weight_decay=self.optimizer_weight_decay,
+            grad_clip_norm=self.optimizer_grad_clip_norm,
+        )
+
+    def get_scheduler_preset(self) -> DiffuserSchedulerConfig:
+        return DiffuserSchedulerConfig(name=self.scheduler_name, num_warmup_steps=self.scheduler_warmup_steps)
+
+    @property
+    def observation_delta_indices(self) -> None:
+        return None
+
+    @property
+    def action_delta_indices(self) -> list[int]:
+        return list(range(self.chunk_size))
+
+    @property
+    def reward_delta_indices(self) -> None:
+        return None

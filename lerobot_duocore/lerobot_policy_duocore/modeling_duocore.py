@@ -1,0 +1,187 @@
+"""DuoCore-WB: the Astribot Suite's whole-body visuomotor diffusion-transformer policy, for LeRobot."""
+
+from __future__ import annotations
+
+from collections import deque
+
+import torch
+import torch.nn.functional as F
+from diffusers.schedulers.scheduling_ddim import DDIMScheduler
+from diffusers.schedulers.scheduling_ddpm import DDPMScheduler
+from lerobot.policies.pretrained import PreTrainedPolicy
+from lerobot.utils.constants import ACTION, OBS_STATE
+from torch import Tensor, nn
+
+from lerobot_policy_duocore.action_targets import ActionTargets
+from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
+from lerobot_policy_duocore.denoiser import ActionDenoiser
+from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
+
+
+class ConditionEncoder(nn.Module):
+    """Camera images and state -> encoded condition tokens (B, N, dim).
+
+    tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s], where P_c is camera c's
+    learnable (cells x dim) positional table and m_s the state's modality embedding; then a pre-norm
+    transformer encoder and a final LayerNorm.
+    """
+
+    def __init__(self, config: DuoCoreConfig):
+        super().__init__()
+        dim = config.dim_model
+        image_shape = next(iter(config.image_features.values())).shape
+        self.cameras = list(config.image_features)
+        self.tokenizer = ImageTokenizer(dim, config.image_size, config.use_group_norm)
+        cells = config.tokens_per_camera(image_shape)
+        self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
+        self.state_in = nn.Linear(config.robot_state_feature.shape[0], dim)
+        self.state_embedding = nn.Parameter(torch.randn(1, 1, dim) * 0.02)
+        layer = nn.TransformerEncoderLayer(
+            dim,
+            config.n_heads,
+            config.dim_feedforward,
+            config.dropout,
+            activation="gelu",
+            batch_first=True,
+            norm_first=True,
+        )
+        self.encoder = nn.TransformerEncoder(
+            layer, config.n_encoder_layers, norm=nn.LayerNorm(dim), enable_nested_tensor=False
+        )
+
+    def tokens(self, batch: dict[str, Tensor]) -> Tensor:
+        """The condition tokens before the encoder (B, N, dim)."""
+        batch_size = batch[OBS_STATE].shape[0]
+        images = torch.cat([batch[camera] for camera in self.cameras])  # one backbone pass for all views
+        image_tokens = self.tokenizer(images).unflatten(0, (len(self.cameras), batch_size))
+        image_tokens = (image_tokens + self.camera_embedding[:, None]).transpose(0, 1).flatten(1, 2)
+        state_token = self.state_in(batch[OBS_STATE])[:, None] + self.state_embedding
+        return torch.cat([image_tokens, state_token], dim=1)
+
+    def forward(self, batch: dict[str, Tensor]) -> Tensor:
+        return self.encoder(self.tokens(batch))
+
+
+class DuoCoreModel(nn.Module):
+    """Condition encoder + action denoiser + the DDPM schedule (training) and the sampler (inference)."""
+
+    def __init__(self, config: DuoCoreConfig):
+        super().__init__()
+        self.config = config
+        self.action_dim = config.action_feature.shape[0]
+        self.encoder = ConditionEncoder(config)
+        self.denoiser = ActionDenoiser(
+            self.action_dim,
+            config.chunk_size,
+            config.dim_model,
+            config.n_heads,
+            config.dim_feedforward,
+            config.n_decoder_layers,
+            config.dropout,
+        )
+        schedule = dict(
+            num_train_timesteps=config.num_train_timesteps,
+            beta_schedule=config.beta_schedule,
+            beta_start=config.beta_start,
+            beta_end=config.beta_end,
+            clip_sample=config.clip_sample,
+            clip_sample_range=config.clip_sample_range,
+            prediction_type="epsilon",
+        )
+        self.train_scheduler = DDPMScheduler(**schedule)
+        self.sampler = (DDIMScheduler if config.inference_scheduler == "DDIM" else DDPMScheduler)(**schedule)
+
+    def loss(self, batch: dict[str, Tensor], target: Tensor, is_pad: Tensor | None) -> Tensor:
+        """Epsilon-prediction MSE on a (B, T, A) normalized target chunk."""
+        memory = self.denoiser.memory(self.encoder(batch))
+        noise = torch.randn_like(target)
+        steps = torch.randint(0, self.config.num_train_timesteps, (target.shape[0],), device=target.device)
+        noisy = self.train_scheduler.add_noise(target, noise, steps)
+        error = F.mse_loss(self.denoiser(noisy, steps, memory), noise, reduction="none")
+        if is_pad is None:
+            return error.mean()
+        keep = (~is_pad)[..., None].expand_as(error)
+        return error[keep].mean()
+
+    @torch.no_grad()
+    def sample(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
+        """A (B, chunk_size, A) normalized action chunk by reverse diffusion from `noise` (or fresh noise)."""
+        condition = self.encoder(batch)
+        memory = self.denoiser.memory(condition)  # computed once, reused by every denoising step
+        shape = (condition.shape[0], self.config.chunk_size, self.action_dim)
+        sample = (
+            noise if noise is not None else torch.randn(shape, device=condition.device, dtype=condition.dtype)
+        )
+        if sample.shape != shape:
+            raise ValueError(f"noise must have shape {shape}, got {tuple(sample.shape)}")
+        self.sampler.set_timesteps(self.config.num_inference_steps)
+        for step in self.sampler.timesteps:
+            steps = torch.full((shape[0],), int(step), device=condition.device, dtype=torch.long)
+            sample = self.sampler.step(self.denoiser(sample, steps, memory), step, sample).prev_sample
+        return sample
+
+
+class DuoCorePolicy(PreTrainedPolicy):
+    """DuoCore-WB (`--policy.type=duocore`). Inputs: `observation.images.<camera>` (normalized, (B, 3, H, W))
+    and `observation.state`; output: chunks of the configured action representation, normalized (the
+    postprocessor unnormalizes).
+
+    For a representation other than the dataset's `action` column, training targets come from that
+    column through `ActionTargets` (built from `dataset_meta`, which `lerobot-train` passes).
+    """
+
+    config_class = DuoCoreConfig
+    name = "duocore"
+
+    def __init__(self, config: DuoCoreConfig, dataset_meta=None, **kwargs):
+        super().__init__(config)
+        config.validate_features()
+        self.config = config
+        self.model = DuoCoreModel(config)
+        self.targets: ActionTargets | None = None
+        if config.action_column != ACTION and dataset_meta is not None:
+            self.targets = ActionTargets(
+                dataset_meta.root,
+                config.action_column,
+                dataset_meta.stats[config.action_column],
+                config.normalization_mapping["ACTION"],
+                config.chunk_size,
+            )
+        self.reset()
+
+    def get_optim_params(self) -> dict:
+        return self.parameters()
+
+    def reset(self) -> None:
+        """Forget queued actions (call at every episode start)."""
+        self._action_queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
+
+    @torch.no_grad()
+    def predict_action_chunk(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
+        """(B, chunk_size, A) normalized actions for the current observation (call in eval mode)."""
+        return self.model.sample(batch, noise)
+
+    @torch.no_grad()
+    def select_action(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
+        """(B, A): the next action; a new chunk is predicted every `n_action_steps` calls."""
+        if not self._action_queue:
+            chunk = self.predict_action_chunk(batch, noise)
+            self._action_queue.extend(chunk[:, : self.config.n_action_steps].transpose(0, 1))
+        return self._action_queue.popleft()
+
+    def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict]:
+        """Training loss (epsilon MSE) of a batch."""
+        is_pad = batch.get(f"{ACTION}_is_pad") if self.config.do_mask_loss_for_padding else None
+        if self.config.action_column == ACTION:
+            target = batch[ACTION]
+        elif self.targets is not None:
+            if "index" not in batch:
+                raise KeyError("training on a non-default action column needs the batch's frame 'index'")
+            target = self.targets(batch["index"])
+        else:
+            raise RuntimeError(
+                f"training on {self.config.action_column!r} needs the dataset: build the policy with "
+                "dataset_meta (lerobot-train does)"
+            )
+        loss = self.model.loss(batch, target, is_pad)
+        return loss, {"loss": loss.item()}

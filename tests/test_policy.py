@@ -1,0 +1,266 @@
+"""DuoCore-WB as a LeRobot policy: architecture, training, save/reload, the CLI and evaluation."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+pytest.importorskip("lerobot")
+from lerobot.configs import FeatureType, PolicyFeature  # noqa: E402
+from lerobot.datasets.factory import resolve_delta_timestamps  # noqa: E402
+from lerobot.datasets.lerobot_dataset import LeRobotDataset, LeRobotDatasetMetadata  # noqa: E402
+from lerobot.policies.factory import get_policy_class, make_policy, make_pre_post_processors  # noqa: E402
+
+from astribot_gym import conventions as cv  # noqa: E402
+from conftest import TINY_REPO  # noqa: E402
+from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig  # noqa: E402
+from lerobot_policy_duocore.modeling_duocore import DuoCorePolicy  # noqa: E402
+
+BIN = Path(sys.executable).parent
+#: A small model on 32x32 views: the same architecture, fast enough for CPU tests.
+SMALL = dict(
+    preset="cpu",
+    device="cpu",
+    image_size=32,
+    dim_model=128,
+    n_heads=4,
+    dim_feedforward=512,
+    n_encoder_layers=1,
+    n_decoder_layers=2,
+    dropout=0.0,
+)
+
+
+def paper_features(cameras=cv.CAMERAS, size=224) -> dict[str, PolicyFeature]:
+    features = {
+        f"observation.images.{c}": PolicyFeature(FeatureType.VISUAL, (3, size, size)) for c in cameras
+    }
+    features["observation.state"] = PolicyFeature(FeatureType.STATE, (len(cv.STATE_NAMES),))
+    return features
+
+
+def random_batch(features: dict[str, PolicyFeature], batch_size: int) -> dict[str, torch.Tensor]:
+    generator = torch.Generator().manual_seed(0)
+    return {k: torch.randn(batch_size, *f.shape, generator=generator) for k, f in features.items()}
+
+
+def from_dataset(root: Path, **overrides):
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=root)
+    config = DuoCoreConfig(**{**SMALL, **overrides})
+    policy = make_policy(config, ds_meta=meta)
+    preprocessor, postprocessor = make_pre_post_processors(config, dataset_stats=meta.stats)
+    dataset = LeRobotDataset(TINY_REPO, root=root, delta_timestamps=resolve_delta_timestamps(config, meta))
+    return policy, preprocessor, postprocessor, dataset
+
+
+def first_batch(dataset, batch_size: int = 4) -> dict:
+    loader = torch.utils.data.DataLoader(
+        dataset, batch_size=batch_size, shuffle=True, generator=torch.Generator().manual_seed(0)
+    )
+    return next(iter(loader))
+
+
+def test_three_224_views_give_148_condition_tokens():
+    config = DuoCoreConfig(
+        device="cpu",
+        input_features=paper_features(),
+        output_features={"action": PolicyFeature(FeatureType.ACTION, (29,))},
+    )
+    assert config.n_condition_tokens == 3 * 49 + 1 == 148
+    policy = DuoCorePolicy(config).eval()
+    batch = random_batch(paper_features(), 2)
+    with torch.no_grad():
+        tokens = policy.model.encoder.tokens(batch)
+        encoded = policy.model.encoder(batch)
+        chunk = policy.predict_action_chunk(batch)
+    assert tokens.shape == encoded.shape == (2, 148, 384)
+    assert chunk.shape == (2, 32, 29)
+    assert torch.isfinite(chunk).all()
+
+
+def test_camera_embeddings_mark_the_source_view():
+    """The same image seen by two cameras gives different tokens (per-camera positional tables)."""
+    config = DuoCoreConfig(
+        **SMALL,
+        input_features=paper_features(size=32),
+        output_features={"action": PolicyFeature(FeatureType.ACTION, (29,))},
+    )
+    policy = DuoCorePolicy(config).eval()
+    batch = random_batch(paper_features(size=32), 1)
+    batch["observation.images.left_wrist"] = batch["observation.images.head"].clone()
+    tokens = policy.model.encoder.tokens(batch)  # 1 token per 32x32 view, then the state token
+    assert tokens.shape == (1, 4, 128)
+    assert not torch.allclose(tokens[:, 0], tokens[:, 1])
+
+
+def test_config_rejects_bad_values():
+    with pytest.raises(ValueError, match="action_representation"):
+        DuoCoreConfig(device="cpu", action_representation="quaternion")
+    with pytest.raises(ValueError, match="preset"):
+        DuoCoreConfig(device="cpu", preset="tpu")
+    with pytest.raises(ValueError, match="n_action_steps"):
+        DuoCoreConfig(device="cpu", n_action_steps=40)
+    with pytest.raises(ValueError, match="inference_scheduler"):
+        DuoCoreConfig(device="cpu", inference_scheduler="Euler")
+    config = DuoCoreConfig(device="cpu", input_features={}, output_features={})
+    with pytest.raises(ValueError, match="camera"):
+        config.validate_features()
+
+
+def test_policy_is_found_by_lerobot_and_its_code_needs_no_mujoco():
+    assert get_policy_class("duocore") is DuoCorePolicy
+    code = (
+        "import sys, lerobot_policy_duocore.modeling_duocore, lerobot_policy_duocore.processor_duocore; "
+        "bad = [m for m in sys.modules if m.split('.')[0] == 'mujoco']; assert not bad, bad"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_select_action_and_chunk_contract(tiny_dataset):
+    policy, pre, post, dataset = from_dataset(tiny_dataset, n_action_steps=4)
+    policy.eval()
+    batch = pre(first_batch(dataset, batch_size=2))
+    chunk = policy.predict_action_chunk(batch)
+    assert chunk.shape == (2, 32, 29)
+    samples = []
+    sample = policy.model.sample
+    policy.model.sample = lambda *args, **kwargs: samples.append(1) or sample(*args, **kwargs)
+    actions = [policy.select_action(batch) for _ in range(9)]
+    assert all(a.shape == (2, 29) for a in actions)
+    assert len(samples) == 3  # a chunk every n_action_steps = 4 calls
+    policy.reset()
+    policy.select_action(batch)
+    assert len(samples) == 4  # reset drops the queued actions
+    assert post(actions[0]).shape == (2, 29)  # unnormalized to the action's units
+
+
+def test_training_overfits_a_tiny_batch(tiny_dataset):
+    """The epsilon-prediction loss on a fixed batch (same noise and diffusion steps before and after)
+    falls more than 10x in 600 AdamW steps."""
+    torch.manual_seed(0)
+    policy, pre, _, dataset = from_dataset(tiny_dataset)
+    batch = pre(first_batch(dataset))
+
+    def fixed_loss() -> float:
+        state = torch.get_rng_state()
+        torch.manual_seed(123)
+        with torch.no_grad():
+            value = sum(policy.forward(batch)[0].item() for _ in range(8)) / 8
+        torch.set_rng_state(state)
+        return value
+
+    policy.eval()
+    before = fixed_loss()
+    optimizer = torch.optim.AdamW(policy.parameters(), lr=1e-3)
+    policy.train()
+    for _ in range(600):
+        loss, _ = policy.forward(batch)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+    policy.eval()
+    assert fixed_loss() < before / 10
+
+
+def test_checkpoint_reloads_to_identical_outputs(tiny_dataset, tmp_path):
+    policy, pre, post, dataset = from_dataset(tiny_dataset)
+    policy.eval()
+    batch = pre(first_batch(dataset, batch_size=2))
+    noise = torch.randn(2, 32, 29, generator=torch.Generator().manual_seed(1))
+    expected = post(policy.predict_action_chunk(batch, noise=noise))
+    policy.save_pretrained(tmp_path)
+    pre.save_pretrained(tmp_path)
+    post.save_pretrained(tmp_path)
+    assert (tmp_path / "model.safetensors").is_file()
+    reloaded = DuoCorePolicy.from_pretrained(tmp_path).eval()
+    pre2, post2 = make_pre_post_processors(reloaded.config, pretrained_path=str(tmp_path))
+    got = post2(reloaded.predict_action_chunk(pre2(first_batch(dataset, batch_size=2)), noise=noise))
+    torch.testing.assert_close(got, expected, rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("representation", ["joint", "ee_abs"])
+def test_other_representations_train_on_their_dataset_column(tiny_dataset, representation):
+    """The targets are the chunks of the chosen column, exactly as LeRobot's loader would chunk it."""
+    policy, pre, post, _ = from_dataset(tiny_dataset, action_representation=representation)
+    column = policy.config.action_column
+    dims = len(cv.JOINT_ACTION_NAMES if representation == "joint" else cv.EE_ACTION_NAMES)
+    assert policy.config.output_features["action"].shape == (dims,)
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
+    reference = LeRobotDataset(
+        TINY_REPO, root=tiny_dataset, delta_timestamps={column: [i / 20 for i in range(32)]}
+    )
+    frames = [0, 50, len(reference) - 3]  # one chunk padded past the episode's end
+    items = [reference[i] for i in frames]
+    got = policy.targets(torch.tensor([item["index"] for item in items]))
+    raw = torch.stack([item[column] for item in items])
+    low, high = (torch.as_tensor(meta.stats[column][k], dtype=torch.float32) for k in ("min", "max"))
+    expected = (raw - low) / (high - low + 1e-8) * 2 - 1  # LeRobot's MIN_MAX normalization
+    torch.testing.assert_close(got, expected, atol=1e-5, rtol=0)
+    batch = pre(first_batch(_dataset_for(policy.config, tiny_dataset)))
+    loss, _ = policy.forward(batch)
+    assert torch.isfinite(loss)
+    policy.eval()
+    assert post(policy.select_action(batch)).shape == (4, dims)
+
+
+def _dataset_for(config: DuoCoreConfig, root: Path) -> LeRobotDataset:
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=root)
+    return LeRobotDataset(TINY_REPO, root=root, delta_timestamps=resolve_delta_timestamps(config, meta))
+
+
+def run_cli(args: list[str]) -> None:
+    result = subprocess.run(args, capture_output=True, text=True)
+    assert result.returncode == 0, f"{args[0]} failed:\n{result.stderr[-4000:]}"
+
+
+def test_lerobot_train_and_eval_run_duocore_offline(tiny_dataset, tmp_path):
+    """`lerobot-train --policy.type=duocore` (5 steps) writes a safetensors checkpoint that
+    `lerobot-eval --env.type=astribot` runs, with async env workers."""
+    out = tmp_path / "train"
+    run_cli(
+        [
+            str(BIN / "lerobot-train"),
+            "--policy.type=duocore",
+            "--policy.preset=cpu",
+            "--policy.image_size=32",
+            f"--dataset.repo_id={TINY_REPO}",
+            f"--dataset.root={tiny_dataset}",
+            "--policy.push_to_hub=false",
+            "--policy.device=cpu",
+            "--steps=5",
+            "--batch_size=2",
+            "--num_workers=0",
+            "--save_freq=5",
+            f"--output_dir={out}",
+            "--wandb.enable=false",
+        ]
+    )
+    checkpoint = out / "checkpoints" / "last" / "pretrained_model"
+    assert (checkpoint / "model.safetensors").is_file()
+    assert json.loads((checkpoint / "config.json").read_text())["type"] == "duocore"
+    evaluation = tmp_path / "eval"
+    run_cli(
+        [
+            str(BIN / "lerobot-eval"),
+            f"--policy.path={checkpoint}",
+            "--env.type=astribot",
+            "--env.task=ThrowToy",
+            "--env.image_size=48",
+            "--env.episode_length=12",
+            "--eval.n_episodes=2",
+            "--eval.batch_size=2",
+            "--eval.use_async_envs=true",
+            "--policy.device=cpu",
+            f"--output_dir={evaluation}",
+        ]
+    )
+    (info,) = evaluation.glob("eval_info.json")
+    metrics = json.loads(info.read_text())["overall"]
+    assert metrics["n_episodes"] == 2
+    assert np.isfinite(metrics["avg_sum_reward"])
