@@ -37,6 +37,17 @@ BASE_MAX_YAW_RATE = 2.0
 BASE_MAX_ACCEL = 2.0
 BASE_MAX_YAW_ACCEL = 4.0
 
+#: Velocity limits of the 22 servo-driven DoF (rad/s; grippers in closure units, 0 open .. 1 closed,
+#: per s), from the fact table; the MJCF actuators' ctrlrange equals these (tested). For MuJoCo-free
+#: consumers such as RTG.
+SERVO_VELOCITY_LIMITS = dict(
+    zip(
+        SERVO_DOFS,
+        (1.5, 2.0, 2.0, 3.0) + (2.0, 2.0) + (3.0, 3.0, 3.0, 5.0, 10.0, 5.0, 5.0) * 2 + (15.0, 15.0),
+        strict=True,
+    )
+)
+
 #: End-effector action representations (see `pose_math`); `joint` is the joint-space ablation.
 EE_REPRESENTATIONS = ("ee_delta_ego", "ee_delta_base", "ee_abs")
 ACTION_REPRESENTATIONS = EE_REPRESENTATIONS + ("joint",)

@@ -115,6 +115,8 @@ def test_joint_limits_match_fact_table(model):
         assert (lo, hi) == pytest.approx((facts[name]["lower"], facts[name]["upper"]))
         act = model.actuator(name)
         assert act.ctrlrange[1] == pytest.approx(facts[name]["velocity"]), name
+    for name, limit in cv.SERVO_VELOCITY_LIMITS.items():  # the MuJoCo-free copy
+        assert tuple(model.actuator(name).ctrlrange) == pytest.approx((-limit, limit)), name
 
 
 def test_cameras_are_upright(model, data, robot):

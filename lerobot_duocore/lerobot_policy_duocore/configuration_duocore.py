@@ -10,8 +10,9 @@ from lerobot.optim.optimizers import AdamWConfig
 from lerobot.optim.schedulers import DiffuserSchedulerConfig
 from lerobot.utils.constants import ACTION, OBS_STATE
 
-from astribot_gym.conventions import ACTION_REPRESENTATIONS
+from astribot_gym.conventions import ACTION_REPRESENTATIONS, CONTROL_HZ
 from astribot_gym.recording.schema import ACTION_COLUMNS
+from lerobot_policy_duocore.rtg.config import RTGConfig
 
 #: Model sizes per preset. "paper": the paper's widths at 224x224 (49 tokens per camera, 148 in all
 #: with three cameras and the state token); the paper gives no depths: ours are 4 encoder layers (run
@@ -75,6 +76,11 @@ class DuoCoreConfig(PreTrainedConfig):
         clip_sample / clip_sample_range: clip the denoised chunk (actions are normalized to [-1, 1]).
         inference_scheduler / num_inference_steps: the sampler used by `predict_action_chunk`.
         do_mask_loss_for_padding: leave out the copy-padded steps past an episode's end.
+        use_rtg: execute chunks through RTG in `select_action` (the paper's deployment): every
+            `n_action_steps` steps a new chunk is blended into the executing trajectory; otherwise
+            the chunk's first `n_action_steps` actions are queued as they are.
+        rtg: RTG settings (`--policy.rtg.smoothing=...`); rtg_velocity_limits: its per-dimension
+            limits in the blending space (None: `rtg.action_space.default_velocity_limits`).
     """
 
     preset: str = "paper"
@@ -111,6 +117,10 @@ class DuoCoreConfig(PreTrainedConfig):
     num_inference_steps: int = 10
     do_mask_loss_for_padding: bool = True
 
+    use_rtg: bool = True
+    rtg: RTGConfig = field(default_factory=RTGConfig)
+    rtg_velocity_limits: list[float] | None = None
+
     optimizer_lr: float = 1e-4
     optimizer_betas: tuple[float, float] = (0.9, 0.999)
     optimizer_eps: float = 1e-8
@@ -145,6 +155,8 @@ class DuoCoreConfig(PreTrainedConfig):
             raise ValueError(
                 f"unknown inference_scheduler {self.inference_scheduler!r}; expected one of {INFERENCE_SCHEDULERS}"
             )
+        if self.rtg.fps != CONTROL_HZ:
+            raise ValueError(f"rtg.fps must be the control rate {CONTROL_HZ} Hz, got {self.rtg.fps}")
         if not 1 <= self.num_inference_steps <= self.num_train_timesteps:
             raise ValueError(
                 f"num_inference_steps must be in [1, num_train_timesteps={self.num_train_timesteps}]"

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from collections import deque
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 from diffusers.schedulers.scheduling_ddim import DDIMScheduler
 from diffusers.schedulers.scheduling_ddpm import DDPMScheduler
 from lerobot.policies.pretrained import PreTrainedPolicy
+from lerobot.processor import NormalizerProcessorStep, TransitionKey, UnnormalizerProcessorStep
+from lerobot.processor.converters import create_transition
 from lerobot.utils.constants import ACTION, OBS_STATE
 from torch import Tensor, nn
 
@@ -16,6 +19,10 @@ from lerobot_policy_duocore.action_targets import ActionTargets
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
+from lerobot_policy_duocore.rtg.action_stream import RTGActionStream
+
+#: Action statistics the policy keeps for RTG (which blends in physical units).
+_STAT_KEYS = ("min", "max", "mean", "std")
 
 
 class ConditionEncoder(nn.Module):
@@ -128,16 +135,27 @@ class DuoCorePolicy(PreTrainedPolicy):
 
     For a representation other than the dataset's `action` column, training targets come from that
     column through `ActionTargets` (built from `dataset_meta`, which `lerobot-train` passes).
+
+    With `use_rtg`, `select_action` executes chunks through RTG (one `RTGActionStream` per batch row,
+    on the control clock: step k is at k / fps): a chunk is predicted every `n_action_steps` steps
+    and blended in; each step issues the blended target. RTG works in physical units, so the policy
+    keeps its action column's dataset stats as buffers (saved with the weights) to unnormalize the
+    chunk and renormalize the action it returns (the postprocessor unnormalizes it as usual).
     """
 
     config_class = DuoCoreConfig
     name = "duocore"
 
-    def __init__(self, config: DuoCoreConfig, dataset_meta=None, **kwargs):
+    def __init__(self, config: DuoCoreConfig, dataset_stats=None, dataset_meta=None, **kwargs):
         super().__init__(config)
         config.validate_features()
         self.config = config
         self.model = DuoCoreModel(config)
+        action_stats = (dataset_stats or {}).get(config.action_column, {})
+        for key in _STAT_KEYS:
+            value = action_stats.get(key)
+            default = torch.full(config.action_feature.shape, float("nan"))
+            self.register_buffer(f"action_{key}", default if value is None else torch.as_tensor(value, dtype=torch.float32))
         self.targets: ActionTargets | None = None
         if config.action_column != ACTION and dataset_meta is not None:
             self.targets = ActionTargets(
@@ -153,8 +171,10 @@ class DuoCorePolicy(PreTrainedPolicy):
         return self.parameters()
 
     def reset(self) -> None:
-        """Forget queued actions (call at every episode start)."""
+        """Forget queued actions and the RTG trajectories (call at every episode start)."""
         self._action_queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
+        self._streams: list[RTGActionStream] = []
+        self._step = 0
 
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
@@ -163,11 +183,43 @@ class DuoCorePolicy(PreTrainedPolicy):
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
-        """(B, A): the next action; a new chunk is predicted every `n_action_steps` calls."""
+        """(B, A) normalized: the next action; a new chunk is predicted every `n_action_steps` calls."""
+        if self.config.use_rtg:
+            return self._select_with_rtg(batch, noise)
         if not self._action_queue:
             chunk = self.predict_action_chunk(batch, noise)
             self._action_queue.extend(chunk[:, : self.config.n_action_steps].transpose(0, 1))
         return self._action_queue.popleft()
+
+    def _select_with_rtg(self, batch: dict[str, Tensor], noise: Tensor | None) -> Tensor:
+        batch_size = batch[OBS_STATE].shape[0]
+        if len(self._streams) != batch_size:
+            self._streams = [
+                RTGActionStream(self.config.rtg, self.config.action_representation, self.config.rtg_velocity_limits)
+                for _ in range(batch_size)
+            ]
+            self._step = 0
+        t = self._step / self.config.rtg.fps
+        if self._step % self.config.n_action_steps == 0:
+            chunks = self._scale_actions(self.predict_action_chunk(batch, noise), inverse=True)
+            for stream, chunk in zip(self._streams, chunks.double().cpu().numpy(), strict=True):
+                stream.add_chunk(chunk, observation_time=t, now=t)  # the sim waits for inference
+        self._step += 1
+        actions = torch.as_tensor(np.stack([s.action(t) for s in self._streams]), dtype=torch.float32)
+        return self._scale_actions(actions.to(batch[OBS_STATE].device), inverse=False)
+
+    def _scale_actions(self, actions: Tensor, inverse: bool) -> Tensor:
+        """Unnormalize (inverse) or normalize actions with the action column's stats, as the processors do."""
+        stats = {key: getattr(self, f"action_{key}") for key in _STAT_KEYS}
+        mode = self.config.normalization_mapping["ACTION"]
+        needed = {"MIN_MAX": ("min", "max"), "MEAN_STD": ("mean", "std")}.get(str(mode.value), ())
+        if any(torch.isnan(stats[k]).any() for k in needed):
+            raise RuntimeError("RTG needs the action column's dataset stats: build the policy with dataset_stats "
+                               "(lerobot-train does) or set use_rtg=false")
+        step_type = UnnormalizerProcessorStep if inverse else NormalizerProcessorStep
+        step = step_type(features={ACTION: self.config.action_feature}, norm_map=self.config.normalization_mapping,
+                         stats={ACTION: {k: v.cpu() for k, v in stats.items()}}, device=actions.device)
+        return step(create_transition(action=actions))[TransitionKey.ACTION]
 
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict]:
         """Training loss (epsilon MSE) of a batch."""

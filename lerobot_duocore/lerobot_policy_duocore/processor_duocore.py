@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import asdict
 from typing import Any
 
 import torch
@@ -10,6 +11,7 @@ from lerobot.processor.factory import make_default_policy_processor_steps, make_
 from lerobot.utils.constants import ACTION
 
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
+from lerobot_policy_duocore.processor_rtg import RTGProcessorStep
 
 
 def make_duocore_pre_post_processors(
@@ -19,7 +21,9 @@ def make_duocore_pre_post_processors(
     PolicyProcessorPipeline[PolicyAction, PolicyAction],
 ]:
     """Preprocessor: rename -> batch dim -> device -> normalize (images mean/std, state and action
-    min/max from the dataset's stats). Postprocessor: unnormalize -> cpu.
+    min/max from the dataset's stats). Postprocessor: unnormalize -> rtg -> cpu; the `rtg` step blends
+    whole chunks (B, T, A) for chunk-level callers and lets the single actions of `select_action`
+    (already executed through RTG by the policy, see `DuoCorePolicy`) pass.
 
     The postprocessor unnormalizes with the stats of the configured action column (`action.joint`, ...)
     since that is what the policy outputs; the preprocessor normalizes the loader's `action` as usual.
@@ -39,5 +43,9 @@ def make_duocore_pre_post_processors(
         )
     return make_policy_processor_pipelines(
         input_steps=[steps.rename_observations, steps.add_batch_dim, steps.to_device, steps.normalize],
-        output_steps=[unnormalize, steps.to_cpu],
+        output_steps=[
+            unnormalize,
+            RTGProcessorStep(config.action_representation, asdict(config.rtg), config.rtg_velocity_limits),
+            steps.to_cpu,
+        ],
     )

@@ -1,0 +1,98 @@
+"""Where RTG blends each component of an Astribot action, and the conversions in and out.
+
+Blending space (the "absolute" representation), per component of the policy's action:
+
+| component | EE actions (29) | joint actions (25) | blended as |
+|---|---|---|---|
+| base vx, vy, wz | velocity command | velocity command | the command itself (its limit: the base accelerations) |
+| torso 1-4 | delta per step | target | absolute target (deltas summed) |
+| each arm (9) | pose delta (`ee_delta_ego` / `ee_delta_base`) or pose (`ee_abs`) | 7 joint targets | absolute pose in the base frame: position + 6-D rotation, per entry (deltas composed with `pose_math`); joint targets as they are |
+| head 1-2, grippers | target | target | the target itself |
+
+Back from the blending space, a delta action is the motion between consecutive issued targets
+(`pose_math.delta`, whose Gram-Schmidt re-orthonormalizes the blended 6-D rotation), so the robot
+receives exactly the blended target path.
+
+Delta chunks are composed from the target issued just before the chunk's first step; before any
+chunk this is a neutral start (zero torso offset, identity poses): deltas only depend on the
+relative motion, so the offset cancels when converting back. The torso is a delta in every EE
+representation (DESIGN.md), so it is always summed there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from astribot_gym import conventions as cv
+from astribot_gym import pose_math as pm
+
+ARMS = {"left": slice(7, 16), "right": slice(16, 25)}
+TORSO = slice(3, 7)
+
+#: Default velocity limits of the blending space (units per second). Base commands: the base's
+#: accelerations; torso, head, arm joints, grippers: the S1's joint velocity limits; end-effector
+#: positions 2 m/s per axis and 6-D rotation entries 6 /s (about 1 rev/s).
+EE_POSITION_SPEED = 2.0
+EE_ROTATION_RATE = 6.0
+
+
+def default_velocity_limits(representation: str) -> list[float]:
+    """Per-dimension limits of the blending space of `representation`."""
+    base = [cv.BASE_MAX_ACCEL, cv.BASE_MAX_ACCEL, cv.BASE_MAX_YAW_ACCEL]
+    servo = cv.SERVO_VELOCITY_LIMITS
+    if representation == "joint":
+        return base + [servo[n] for n in cv.SERVO_DOFS]
+    arm = [EE_POSITION_SPEED] * 3 + [EE_ROTATION_RATE] * 6
+    return (base + [servo[n] for n in cv.TORSO_DOFS] + arm + arm + [servo[n] for n in cv.HEAD_DOFS]
+            + [servo[n] for n in cv.GRIPPER_DOFS])
+
+
+class ActionSpace:
+    """Conversions between actions of one representation and RTG's blending space."""
+
+    def __init__(self, representation: str):
+        if representation not in cv.ACTION_REPRESENTATIONS:
+            raise ValueError(f"unknown representation {representation!r}; expected one of {cv.ACTION_REPRESENTATIONS}")
+        self.representation = representation
+        self.ee = representation != "joint"
+        self.arm_deltas = representation in ("ee_delta_ego", "ee_delta_base")
+        self.dim = len(cv.EE_ACTION_NAMES if self.ee else cv.JOINT_ACTION_NAMES)
+
+    def neutral_start(self) -> np.ndarray:
+        """The issued target assumed before the first chunk (zero torso offset, identity poses)."""
+        start = np.zeros(self.dim)
+        if self.arm_deltas:
+            for arm in ARMS.values():
+                start[arm] = pm.IDENTITY
+        return start
+
+    def to_blend(self, chunk: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """(T, A) actions -> (T, A) issued targets in the blending space; `start`: the target issued
+        before the chunk's first step (only its composed components are used)."""
+        out = np.array(chunk, dtype=np.float64)
+        if self.ee:
+            out[:, TORSO] = start[TORSO] + np.cumsum(out[:, TORSO], axis=0)
+        if self.arm_deltas:
+            for arm in ARMS.values():
+                out[:, arm] = pm.compose_chunk(start[arm], out[:, arm], self.representation)
+        return out
+
+    def initial(self, blended: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """Where RTG starts before the first chunk `blended` (T, A): `start` for the composed
+        components, the chunk's first step for the absolute ones."""
+        out = np.array(blended[0], dtype=np.float64)
+        if self.ee:
+            out[TORSO] = start[TORSO]
+        if self.arm_deltas:
+            for arm in ARMS.values():
+                out[arm] = start[arm]
+        return out
+
+    def from_blend(self, previous: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """The action that moves the issued target `previous` (blending space) to `target`."""
+        action = np.array(target, dtype=np.float64)
+        if self.ee:
+            action[TORSO] = target[TORSO] - previous[TORSO]
+            for arm in ARMS.values():
+                action[arm] = pm.delta(previous[arm], target[arm], self.representation)
+        return action
