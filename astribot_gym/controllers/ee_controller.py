@@ -64,14 +64,13 @@ class EEController:
         if representation not in cv.EE_REPRESENTATIONS:
             raise ValueError(f"representation must be one of {cv.EE_REPRESENTATIONS}, got {representation!r}")
         steps_per_solve = round(1.0 / (config.rate_hz * cv.PHYSICS_DT))
-        if cv.PHYSICS_STEPS_PER_CONTROL % steps_per_solve:
-            raise ValueError(f"rate_hz={config.rate_hz} must split a {cv.CONTROL_DT}s step into whole physics steps")
+        if steps_per_solve < 1 or abs(steps_per_solve * config.rate_hz * cv.PHYSICS_DT - 1.0) > 1e-9:
+            raise ValueError(f"rate_hz={config.rate_hz} must divide the physics rate ({round(1 / cv.PHYSICS_DT)} Hz)")
         self.robot = robot
         self.representation = representation
         self.ik = WholeBodyIK(config)
         self._steps_per_solve = steps_per_solve
-        self._solves = cv.PHYSICS_STEPS_PER_CONTROL // steps_per_solve
-        self._base_ramp = BaseVelocityRamp(cv.CONTROL_DT)
+        self._base_ramp = BaseVelocityRamp()
 
         model = robot.model
         self._ik_index = np.array([cv.DOF_NAMES.index(n) for n in IK_DOFS])
@@ -148,8 +147,20 @@ class EEController:
         a[27:29] = targets[23:25]
         return a
 
-    def step(self, data: mujoco.MjData, action: object, advance: Callable[[int], None]) -> np.ndarray:
-        """Run one 50 ms control step through the IK; returns the applied (clipped) action."""
+    def step(
+        self,
+        data: mujoco.MjData,
+        action: object,
+        advance: Callable[[int], None],
+        physics_steps: int = cv.PHYSICS_STEPS_PER_CONTROL,
+    ) -> np.ndarray:
+        """Run one step of `physics_steps` (default the 50 ms control step; 2 for a 250 Hz servo tick)
+        through the IK; returns the applied (clipped) action.
+
+        The IK solves every 1 / rate_hz seconds; a step that is not a whole number of solve periods ends
+        with a shorter solve.
+        """
+        duration = physics_steps * cv.PHYSICS_DT
         a = validate_action(action, self.action_space, cv.EE_ACTION_NAMES)
         a[:3] = clip_base_velocity(a[:3])
         start = self.commanded_ee_poses(data)
@@ -167,8 +178,8 @@ class EEController:
         robot = self.robot
         targets = robot.servo_targets(data)
         rates = np.zeros(len(cv.DOF_NAMES))
-        rates[:3] = robot.base_velocity_command(targets[2], self._base_ramp(a[:3]), cv.CONTROL_DT)
-        rates[23:25] = (a[27:29] - targets[23:25]) / cv.CONTROL_DT  # grippers
+        rates[:3] = robot.base_velocity_command(targets[2], self._base_ramp(a[:3], duration), duration)
+        rates[23:25] = (a[27:29] - targets[23:25]) / duration  # grippers
         rates = np.clip(rates, robot.rate_low, robot.rate_high)
         base_start = targets[:3].copy()  # the base moves at its (clipped) rate over the step
 
@@ -179,10 +190,14 @@ class EEController:
         for name, value in self._nominal_arms.items():
             posture[self.ik.qpos_adr[name]] = value
 
-        dt = self._steps_per_solve * cv.PHYSICS_DT
-        for k in range(1, self._solves + 1):
+        per_solve = self._steps_per_solve
+        solves = [per_solve] * (physics_steps // per_solve) + [physics_steps % per_solve] * bool(physics_steps % per_solve)
+        elapsed = 0
+        for n in solves:
+            elapsed += n
+            dt = n * cv.PHYSICS_DT
             q = self.commanded_configuration(data)
-            base = base_start + rates[:3] * (k * dt)
+            base = base_start + rates[:3] * (elapsed * cv.PHYSICS_DT)
             q[self._base_q] = base
             base_pos = np.array([base[0], base[1], self._base_height])
             c, s = np.cos(base[2]), np.sin(base[2])
@@ -190,9 +205,9 @@ class EEController:
             posture[self._posture_q] = self._posture_reference.update(posture_goal, dt)
             ee_targets = {}
             for arm in cv.ARMS:
-                pose = pin.SE3.Interpolate(start_se3[arm], goal_se3[arm], k / self._solves)
+                pose = pin.SE3.Interpolate(start_se3[arm], goal_se3[arm], elapsed / physics_steps)
                 ee_targets[arm] = (base_pos + base_rot @ pose.translation, base_rot @ pose.rotation)
             rates[self._ik_index] = self.ik.solve(q, ee_targets, posture, dt)
             robot.command_servos(data, robot.servo_targets(data), rates)
-            advance(self._steps_per_solve)
+            advance(n)
         return a

@@ -126,12 +126,35 @@ class AstribotEnv(gym.Env):
         return self._observation(), self._info()
 
     def step(self, action: object) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
-        self.applied_action = self.controller.step(self.data, action, self._advance)
+        self.actuate(action)
+        reward, terminated, truncated, info = self.evaluate()
+        return self.observe(), reward, terminated, truncated, info
+
+    # ------------------------------------------------------------ the step's parts, for faster loops
+    # `step` = `actuate` for 50 ms, `evaluate`, `observe`. A runner that commands the servos at 250 Hz
+    # (RTG) calls `actuate(action, cv.PHYSICS_STEPS_PER_SERVO)` per tick, `evaluate` every 50 ms and
+    # `observe` (which renders) only when the policy needs an observation.
+    def actuate(self, action: object, physics_steps: int = cv.PHYSICS_STEPS_PER_CONTROL) -> np.ndarray:
+        """Execute `action` for `physics_steps` physics steps (default one 50 ms control step), without
+        observing or judging; returns the applied (clipped) action. Delta components (EE mode) are
+        deltas over this step; velocities and targets mean the same at any step length."""
+        if not isinstance(physics_steps, (int, np.integer)) or physics_steps < 1:
+            raise ValueError(f"physics_steps must be a positive int, got {physics_steps!r}")
+        self.applied_action = self.controller.step(self.data, action, self._advance, int(physics_steps))
         self._check_physics()
         if self._viewer is not None:
             self._viewer.sync()
+        return self.applied_action
+
+    def evaluate(self) -> tuple[float, bool, bool, dict[str, Any]]:
+        """(reward, terminated, truncated, info) of the state now; call once per 50 ms control step
+        (tasks count their time limit in calls)."""
         reward, terminated, truncated = self._evaluate()
-        return self._observation(), reward, terminated, truncated, self._info()
+        return reward, terminated, truncated, self._info()
+
+    def observe(self) -> dict[str, Any]:
+        """The observation now (renders the cameras)."""
+        return self._observation()
 
     def render(self) -> np.ndarray | None:
         if self.render_mode == "rgb_array":

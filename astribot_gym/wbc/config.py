@@ -11,7 +11,8 @@ class WholeBodyIKConfig:
 
     Attributes:
         solver: qpsolvers backend ("daqp", "clarabel", "osqp", ... whatever is installed).
-        rate_hz: IK solves per second inside the env (a divisor of 500 and a multiple of 20).
+        rate_hz: IK solves per second inside the env (a divisor of the 500 Hz physics rate; 250 for
+            RTG's 250 Hz servo ticks).
         position_cost / orientation_cost: end-effector frame task weights (per m / per rad).
         torso_posture_cost: weight pulling the torso to its commanded posture (per rad).
         head_posture_cost: weight pulling the head to its commanded angles (per rad); high, so the head

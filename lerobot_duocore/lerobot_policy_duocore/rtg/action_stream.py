@@ -33,11 +33,14 @@ class RTGActionStream:
             raise ValueError(f"{representation}: {self.space.dim} velocity limits expected, got {len(limits)}")
         self.rtg = RealTimeTrajectoryGenerator(config, limits)
         self._issued: np.ndarray | None = None
+        #: The last chunk as RTG received it, in the blending space (for recordings).
+        self.last_blended: np.ndarray | None = None
 
     def reset(self) -> None:
         """Forget everything (a new episode): the next chunk starts from rest."""
         self.rtg.trajectory = None
         self._issued = None
+        self.last_blended = None
 
     @property
     def started(self) -> bool:
@@ -58,6 +61,7 @@ class RTGActionStream:
             initial = self.space.initial(blended, start)
             self.rtg.reset(initial, time=before)
             self._issued = initial
+        self.last_blended = blended
         return self.rtg.update(blended, observation_time, now)
 
     def target(self, t: float | np.ndarray) -> np.ndarray:

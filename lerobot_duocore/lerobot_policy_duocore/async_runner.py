@@ -1,0 +1,230 @@
+"""`astribot-async-run`: the paper's deployment loop in the sim. Policy inference on its own thread
+at 20 Hz, RTG turning its chunks into 250 Hz servo commands, the cameras rendered only when the
+policy takes an observation.
+
+Clock: simulated time. A chunk observed at t arrives at t + latency, where latency is the
+inference's measured wall time (default) or an injected constant (`--latency`); when the sim runs
+faster than real time it is paced to the inference's wall clock meanwhile, so the policy's latency
+is the same in sim time as in wall time (an injected latency longer than the inference waits for it). Meanwhile the servo loop keeps executing the RTG trajectory, as on the robot. Per 250 Hz
+tick (two physics steps) the env executes the action between consecutive RTG targets
+(`AstribotEnv.actuate`); the task is judged every 50 ms (`AstribotEnv.evaluate`).
+
+    astribot-async-run --policy outputs/train/.../pretrained_model --task ThrowToy --episodes 5
+        [--latency 0.12] [--record-chunks stream.npz] [--output results.json]
+
+`--record-chunks` saves the first episode's chunk stream (blending space, with arrival times) for
+`benchmarks/rtg_compare.py --chunks`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from concurrent.futures import Future, ThreadPoolExecutor, wait
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import astribot_gym  # noqa: F401  (registers Astribot/* ids)
+from astribot_gym import conventions as cv
+from astribot_gym.tasks import TASKS
+from astribot_gym.wbc import WholeBodyIKConfig
+from lerobot_policy_duocore.chunk_policy import ChunkPolicy, LeRobotChunkPolicy
+from lerobot_policy_duocore.chunk_sources import RecordedChunkSource
+from lerobot_policy_duocore.rtg.action_stream import RTGActionStream
+
+TICK_STEPS = cv.PHYSICS_STEPS_PER_SERVO
+TICK_DT = TICK_STEPS * cv.PHYSICS_DT
+
+
+def make_runner_env(task: str, representation: str, cameras: tuple[str, ...], image_size: int) -> Any:
+    """The task env for 250 Hz servo ticks: the EE modes' IK solves once per tick."""
+    if task not in TASKS:
+        raise ValueError(f"unknown task {task!r}; expected one of {sorted(TASKS)}")
+    kwargs: dict[str, Any] = {"cameras": cameras, "image_size": image_size}
+    if representation == "joint":
+        kwargs["action_mode"] = "joint"
+    else:
+        kwargs.update(action_mode="ee", action_representation=representation,
+                      ik_config=WholeBodyIKConfig(rate_hz=cv.SERVO_HZ))
+    return gym.make(f"Astribot/{task}-v0", disable_env_checker=True, **kwargs).unwrapped
+
+
+@dataclass
+class EpisodeResult:
+    """One rollout. Times in simulated seconds; `latency_*` from observation to chunk arrival."""
+
+    seed: int
+    success: bool
+    sim_seconds: float
+    wall_seconds: float
+    chunks: int
+    observations: int
+    latency_mean: float
+    latency_max: float
+    dropped_chunks: int
+    solver_fallbacks: int
+    recording: RecordedChunkSource | None = field(default=None, repr=False)
+
+    def summary(self) -> dict:
+        return {k: v for k, v in asdict(self).items() if k != "recording"}
+
+
+@dataclass
+class _Inference:
+    observation_time: float
+    future: Future
+    submitted: float  # wall clock
+
+
+class AsyncRunner:
+    """Closed-loop rollouts of `policy` on `env` (an unwrapped `AstribotEnv`), executed through `stream`.
+
+    Args:
+        env: the env, built for servo ticks (`make_runner_env`).
+        policy: observation -> (T, A) chunk (`ChunkPolicy`).
+        stream: the RTG that executes the chunks (of the policy's representation).
+        latency: injected inference latency (s) instead of the measured one.
+        inference_hz: the most observations per second (the paper's 20 Hz); inference is sequential,
+            so a slower policy is observed as soon as its last chunk is in.
+    """
+
+    def __init__(self, env: Any, policy: ChunkPolicy, stream: RTGActionStream, latency: float | None = None,
+                 inference_hz: float = cv.CONTROL_HZ):
+        if stream.space.representation != policy.representation:
+            raise ValueError(f"the RTG stream blends {stream.space.representation} actions, the policy predicts "
+                             f"{policy.representation}")
+        if latency is not None and not (math.isfinite(latency) and latency >= 0):
+            raise ValueError(f"latency must be a finite number >= 0, got {latency}")
+        if not inference_hz > 0:
+            raise ValueError(f"inference_hz must be positive, got {inference_hz}")
+        self.env, self.policy, self.stream = env, policy, stream
+        self.latency = latency
+        self.period = 1.0 / inference_hz
+
+    def _infer(self, observation: dict) -> tuple[np.ndarray, float]:
+        start = time.perf_counter()
+        chunk = self.policy(observation)
+        return chunk, time.perf_counter() - start if self.latency is None else self.latency
+
+    def run_episode(self, seed: int, max_seconds: float | None = None, record: bool = False) -> EpisodeResult:
+        """One episode until the task ends (success, failure, its time limit) or `max_seconds`."""
+        env, stream = self.env, self.stream
+        wall = time.perf_counter()
+        env.reset(seed=seed)
+        self.policy.reset()
+        stream.reset()
+        hold = env.hold_action()
+        fps = stream.config.fps
+        chunks, observed_at, arrived_at, latencies = [], [], [], []
+        initial = None
+        pending: _Inference | None = None
+        last_request, t, physics, judged, observations = -math.inf, 0.0, 0, 0, 0
+        done, success = False, False
+        with ThreadPoolExecutor(max_workers=1, thread_name_prefix="policy") as worker:
+            while not done and (max_seconds is None or t < max_seconds - 1e-9):
+                if pending is not None:
+                    elapsed = t - pending.observation_time
+                    if self.latency is None and not pending.future.done():
+                        # Measured latency: the sim may not run ahead of the inference's wall clock.
+                        ahead = elapsed - (time.perf_counter() - pending.submitted)
+                        if ahead > 0:
+                            wait([pending.future], timeout=ahead)
+                    if pending.future.done() or (self.latency is not None and elapsed >= self.latency - 1e-9):
+                        chunk, latency = pending.future.result()  # an injected latency waits for a slow policy
+                        if elapsed >= latency - 1e-9:
+                            stream.add_chunk(chunk, pending.observation_time, t)
+                            if initial is None:
+                                initial = stream.target(pending.observation_time - 1.0 / fps)
+                            if record:
+                                chunks.append(stream.last_blended)
+                                observed_at.append(pending.observation_time)
+                                arrived_at.append(t)
+                            latencies.append(elapsed)
+                            pending = None
+                if pending is None and t >= last_request + self.period - 1e-9:
+                    observation = env.observe()
+                    observations += 1
+                    pending = _Inference(t, worker.submit(self._infer, observation), time.perf_counter())
+                    last_request = t
+                action = stream.action(t + TICK_DT) if stream.started else hold
+                env.actuate(action, TICK_STEPS)
+                physics += TICK_STEPS
+                t = physics * cv.PHYSICS_DT
+                while physics >= (judged + 1) * cv.PHYSICS_STEPS_PER_CONTROL and not done:
+                    judged += 1
+                    _, terminated, truncated, info = env.evaluate()
+                    success = bool(info.get("is_success", False))
+                    done = terminated or truncated
+            if pending is not None:
+                pending.future.result()  # let the last inference finish before the thread goes
+        updates = stream.rtg.updates
+        recording = None
+        if record and chunks:
+            recording = RecordedChunkSource(np.stack(chunks), np.array(observed_at), np.array(arrived_at),
+                                            stream.rtg.velocity_limits.copy(), initial, fps, self.period)
+        return EpisodeResult(
+            seed=seed, success=success, sim_seconds=t, wall_seconds=time.perf_counter() - wall,
+            chunks=len(latencies), observations=observations,
+            latency_mean=float(np.mean(latencies)) if latencies else math.nan,
+            latency_max=float(np.max(latencies)) if latencies else math.nan,
+            dropped_chunks=sum(u.dropped for u in updates), solver_fallbacks=sum(bool(u.fallback) for u in updates),
+            recording=recording,
+        )
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="astribot-async-run", description=__doc__.splitlines()[0])
+    parser.add_argument("--policy", type=Path, required=True, help="a LeRobot pretrained_model folder")
+    parser.add_argument("--task", default="StoreCatFood", choices=sorted(TASKS))
+    parser.add_argument("--episodes", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=1000, help="seed of the first episode")
+    parser.add_argument("--latency", type=float, default=None, help="inject this inference latency (s)")
+    parser.add_argument("--inference-hz", type=float, default=cv.CONTROL_HZ)
+    parser.add_argument("--max-seconds", type=float, default=None, help="cut episodes after this sim time")
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--record-chunks", type=Path, default=None, help="save episode 1's chunk stream (npz)")
+    parser.add_argument("--output", type=Path, default=None, help="write per-episode results (json)")
+    args = parser.parse_args(argv)
+    if args.episodes < 1:
+        parser.error("--episodes must be at least 1")
+    return args
+
+
+def main(argv: list[str] | None = None) -> list[EpisodeResult]:
+    args = parse_args(argv)
+    policy = LeRobotChunkPolicy.from_pretrained(args.policy, device=args.device)
+    env = make_runner_env(args.task, policy.representation, policy.cameras, policy.image_size)
+    policy.task = env.task_description
+    runner = AsyncRunner(env, policy, policy.rtg_stream(), latency=args.latency, inference_hz=args.inference_hz)
+    results = []
+    try:
+        for i in range(args.episodes):
+            result = runner.run_episode(args.seed + i, args.max_seconds, record=args.record_chunks is not None and i == 0)
+            results.append(result)
+            print(f"episode {i} (seed {result.seed}): {'success' if result.success else 'failure'}, "
+                  f"{result.sim_seconds:.1f} s sim in {result.wall_seconds:.1f} s, {result.chunks} chunks, "
+                  f"latency {result.latency_mean * 1e3:.0f} ms mean / {result.latency_max * 1e3:.0f} ms max, "
+                  f"{result.observations} observations rendered", flush=True)
+            if result.recording is not None:
+                args.record_chunks.parent.mkdir(parents=True, exist_ok=True)
+                result.recording.save(args.record_chunks)
+                print(f"wrote {args.record_chunks}")
+    finally:
+        env.close()
+    rate = sum(r.success for r in results) / len(results)
+    print(f"success rate {rate:.0%} over {len(results)} episodes")
+    if args.output:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        args.output.write_text(json.dumps({"task": args.task, "success_rate": rate,
+                                           "episodes": [r.summary() for r in results]}, indent=2))
+    return results
+
+
+if __name__ == "__main__":
+    main()

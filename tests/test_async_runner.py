@@ -1,0 +1,107 @@
+"""The async runner: chunks arrive after the policy's latency in sim time, RTG's 250 Hz ticks execute
+them (their deltas add up to the chunk's), a trained checkpoint runs end to end through the CLI, and
+its recorded chunk stream feeds the RTG comparison."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("lerobot")
+from astribot_gym import pose_math as pm  # noqa: E402
+from lerobot_policy_duocore import async_runner  # noqa: E402
+from lerobot_policy_duocore.async_runner import AsyncRunner, make_runner_env  # noqa: E402
+from lerobot_policy_duocore.chunk_sources import RecordedChunkSource  # noqa: E402
+from lerobot_policy_duocore.rtg.action_stream import RTGActionStream  # noqa: E402
+from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+STEP = 0.004  # m per 50 ms step along the left hand's own z axis (forward)
+
+
+class ForwardPolicy:
+    """Every chunk: move the left hand forward STEP per step, hold everything else."""
+
+    representation = "ee_delta_ego"
+
+    def __init__(self, sleep: float = 0.0):
+        self.sleep, self.calls = sleep, 0
+
+    def reset(self) -> None:
+        self.calls = 0
+
+    def __call__(self, observation: dict) -> np.ndarray:
+        assert observation["pixels"]["head"].shape == (32, 32, 3)
+        time.sleep(self.sleep)
+        self.calls += 1
+        chunk = np.zeros((32, 29))
+        chunk[:, 7:16] = chunk[:, 16:25] = pm.IDENTITY
+        chunk[:, 9] = STEP
+        return chunk
+
+
+@pytest.fixture(scope="module")
+def env():
+    env = make_runner_env("ThrowToy", "ee_delta_ego", ("head",), 32)
+    yield env
+    env.close()
+
+
+def test_injected_latency_and_the_tick_deltas_add_up(env):
+    policy = ForwardPolicy()
+    runner = AsyncRunner(env, policy, RTGActionStream(RTGConfig(), "ee_delta_ego"), latency=0.12)
+    env.reset(seed=0)
+    start = env.controller.commanded_ee_poses(env.data)["left"][:3]
+    result = runner.run_episode(seed=0, max_seconds=2.0, record=True)
+    rec = result.recording
+    np.testing.assert_allclose(rec.arrival_time - rec.observation_time, 0.12, atol=1e-9)
+    assert result.chunks == len(rec.chunks) == policy.calls - (result.observations - result.chunks)
+    assert result.observations == pytest.approx(2.0 / 0.12, abs=1.5)  # only when the policy needs one
+    assert result.dropped_chunks == result.solver_fallbacks == 0
+    moved = np.linalg.norm(env.controller.ee_targets["left"][:3] - start)
+    # 20 steps/s of STEP from the first chunk's observation (t = 0) on; RTG starts from rest.
+    assert moved == pytest.approx(STEP * 20 * 2.0, rel=0.1)
+
+
+def test_measured_latency_is_the_inference_wall_time(env):
+    runner = AsyncRunner(env, ForwardPolicy(sleep=0.06), RTGActionStream(RTGConfig(), "ee_delta_ego"))
+    result = runner.run_episode(seed=1, max_seconds=0.8)
+    assert 0.06 <= result.latency_mean and result.latency_max < 0.2
+    assert result.chunks >= 4
+
+
+def test_runner_rejects_bad_settings(env):
+    stream = RTGActionStream(RTGConfig(), "ee_delta_ego")
+    with pytest.raises(ValueError, match="latency"):
+        AsyncRunner(env, ForwardPolicy(), stream, latency=-0.1)
+    with pytest.raises(ValueError, match="blends joint actions"):
+        AsyncRunner(env, ForwardPolicy(), RTGActionStream(RTGConfig(), "joint"))
+    with pytest.raises(ValueError, match="physics_steps"):
+        env.actuate(env.hold_action(), 0)
+
+
+def test_checkpoint_runs_through_the_cli_and_its_stream_feeds_rtg_compare(tiny_dataset, tmp_path):
+    from test_policy import from_dataset
+
+    policy, pre, post, _ = from_dataset(tiny_dataset)
+    checkpoint = tmp_path / "pretrained_model"
+    for part in (policy, pre, post):
+        part.save_pretrained(checkpoint)
+    stream, out = tmp_path / "stream.npz", tmp_path / "run.json"
+    async_runner.main(["--policy", str(checkpoint), "--task", "ThrowToy", "--max-seconds", "1.0",
+                       "--latency", "0.1", "--record-chunks", str(stream), "--output", str(out)])
+    episode = json.loads(out.read_text())["episodes"][0]
+    assert episode["chunks"] >= 8 and episode["latency_max"] == pytest.approx(0.1, abs=1e-9)
+    recorded = RecordedChunkSource.load(stream)
+    assert recorded.chunks.shape[1:] == (32, 29) and np.all(np.isfinite(recorded.chunks))
+    cmd = [sys.executable, str(ROOT / "benchmarks" / "rtg_compare.py"), "--chunks", str(stream), "--dim", "9",
+           "--output-dir", str(tmp_path)]
+    subprocess.run(cmd, check=True, capture_output=True, timeout=300)
+    results = json.loads((tmp_path / "rtg_compare.json").read_text())["methods"]
+    assert not results["RTG"]["exceeds_velocity_limit"]
