@@ -37,14 +37,8 @@ RESULTS = Path(__file__).resolve().parent / "results"
 
 
 def executors(source) -> list[ce.ChunkExecutor]:
-    fps = source.fps
-    return [
-        ce.SynchronousExecutor(fps),
-        ce.NaiveAsyncExecutor(fps),
-        ce.TemporalEnsembleExecutor(fps),
-        ce.AggregateExecutor(fps),
-        ce.RTGExecutor(source.velocity_limits, RTGConfig(fps=fps, output_hz=RATE)),
-    ]
+    config = RTGConfig(fps=source.fps, output_hz=RATE)
+    return [ce.make_executor(kind, source.velocity_limits, config) for kind in ce.EXECUTOR_KINDS]
 
 
 def metrics(trace: ce.ExecutionTrace, fps: float, limits: np.ndarray) -> dict:
@@ -58,8 +52,8 @@ def metrics(trace: ce.ExecutionTrace, fps: float, limits: np.ndarray) -> dict:
     deviation, covered = np.zeros(len(trace.times)), np.zeros(len(trace.times), dtype=bool)
     for start, arrival, chunk in trace.chunks:  # later chunks overwrite: the latest prediction counts
         window = (trace.times >= max(start, arrival)) & (trace.times <= start + (len(chunk) - 1) / fps)
-        predicted = np.stack([ce.interpolate(chunk, start, fps, t) for t in trace.times[window]]) if window.any() else None
-        if predicted is not None:
+        if window.any():
+            predicted = np.stack([ce.interpolate(chunk, start, fps, t) for t in trace.times[window]])
             deviation[window] = np.abs(trace.commands[window] - predicted).mean(axis=1)
             covered |= window
     max_velocity = np.abs(velocity).max(axis=0)
@@ -124,7 +118,8 @@ def main(argv: list[str] | None = None) -> dict:
     args.output_dir.mkdir(parents=True, exist_ok=True)
     figures = plot(traces, limits, source.fps, args.dim, args.output_dir)
 
-    header = f"{'method':22s} {'max|v|':>8s} {'>limit':>7s} {'max join':>9s} {'RMS jerk':>10s} {'mean dev':>9s} {'paused s':>9s}"
+    header = (f"{'method':22s} {'max|v|':>8s} {'>limit':>7s} {'max join':>9s} {'RMS jerk':>10s} "
+              f"{'mean dev':>9s} {'paused s':>9s}")
     print(f"chunk stream: {described}\nvelocity limit: {limits.max():g} /s, command rate {RATE:g} Hz\n{header}")
     for name, r in rows.items():
         print(f"{name:22s} {r['max_abs_velocity']:8.3f} {str(r['exceeds_velocity_limit']):>7s} "

@@ -102,7 +102,8 @@ def main(argv: list[str] | None = None) -> dict:
                     *((f"QP {k}", v) for k, v in results["qp"].items())]:
         print(f"  {name:40s} median {r['median_ms']:7.3f} ms   p99 {r['p99_ms']:7.3f} ms   max {r['max_ms']:7.3f} ms")
     print(f"  update speed-up {results['update_speedup_median']:.1f}x, QP speed-up {results['qp_speedup_median']:.1f}x "
-          f"(max |difference| {difference:.1e}); one 250 Hz command sample {results['command_sample_us_median']:.1f} us")
+          f"(max |difference| {difference:.1e}); one 250 Hz command sample "
+          f"{results['command_sample_us_median']:.1f} us")
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(results, indent=2))
     print(f"wrote {args.output}")

@@ -18,7 +18,9 @@ from astribot_gym import pose_math as pm  # noqa: E402
 from lerobot_policy_duocore import async_runner  # noqa: E402
 from lerobot_policy_duocore.async_runner import AsyncRunner, make_runner_env  # noqa: E402
 from lerobot_policy_duocore.chunk_sources import RecordedChunkSource  # noqa: E402
-from lerobot_policy_duocore.rtg.action_stream import RTGActionStream  # noqa: E402
+from lerobot_policy_duocore.action_stream import ActionStream, RTGActionStream  # noqa: E402
+from lerobot_policy_duocore.chunk_execution import make_executor  # noqa: E402
+from lerobot_policy_duocore.rtg.action_space import default_velocity_limits  # noqa: E402
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -74,6 +76,14 @@ def test_measured_latency_is_the_inference_wall_time(env):
     result = runner.run_episode(seed=1, max_seconds=0.8)
     assert 0.06 <= result.latency_mean and result.latency_max < 0.2
     assert result.chunks >= 4
+
+
+def test_a_synchronous_executor_pauses_for_each_inference(env):
+    stream = ActionStream(make_executor("synchronous", default_velocity_limits("ee_delta_ego")), "ee_delta_ego")
+    result = AsyncRunner(env, ForwardPolicy(), stream, latency=0.1).run_episode(seed=0, max_seconds=3.5)
+    # Observed at 0, when chunk 1 is done (0.1 + 1.55 s) and when chunk 2 is (3.3 s): 0.1 s waits.
+    assert result.observations == result.chunks == 3
+    assert result.paused_seconds == pytest.approx(0.3, abs=0.02)
 
 
 def test_runner_rejects_bad_settings(env):

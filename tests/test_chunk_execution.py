@@ -84,7 +84,8 @@ def test_recorded_stream_round_trips_and_replays(tmp_path, source):
     trace = ce.execute(ce.RTGExecutor(source.velocity_limits), source, 2.0)
     recorded = RecordedChunkSource(
         np.stack([c for _, _, c in trace.chunks]), np.array([s for s, _, _ in trace.chunks]),
-        np.array([a for _, a, _ in trace.chunks]), source.velocity_limits, source.initial_position(), source.fps, source.period)
+        np.array([a for _, a, _ in trace.chunks]), source.velocity_limits, source.initial_position(), source.fps,
+        source.period)
     recorded.save(tmp_path / "stream.npz")
     loaded = RecordedChunkSource.load(tmp_path / "stream.npz")
     replay = ce.execute(ce.RTGExecutor(loaded.velocity_limits), loaded, 2.0)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from astribot_gym import conventions as cv
-from astribot_gym.robot import KEYFRAMES, ROBOT_XML, S1
+from astribot_gym.robot import KEYFRAMES, ROBOT_XML
 
 FACTS = Path(__file__).resolve().parent / "data" / "s1_facts.json"
 

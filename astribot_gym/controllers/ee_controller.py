@@ -46,9 +46,10 @@ class EEController:
     Execution: the controller keeps a target pose per arm and a torso target; deltas apply to these
     targets (so replaying recorded actions reproduces the target trajectory exactly). A hand target never
     leads the commanded pose by more than EE_TARGET_LEASH, so unreachable targets do not wind up; the
-    torso target stays within the joint ranges. Within a step the IK's targets move from the commanded pose to the new target along
-    the SE(3) geodesic; the IK runs `rate_hz` times per
-    second on the commanded configuration, and its joint velocities are the servo rates. The torso
+    torso target stays within the joint ranges. Within a step the IK's targets move from the commanded
+    pose to the new target along the SE(3) geodesic; the IK runs `rate_hz` times per second on the
+    commanded configuration (once per tick at 250 Hz servo ticks with `rate_hz=250`), and its joint
+    velocities are the servo rates. The torso
     and head commands are posture targets (the head's a stiff one), approached by a `PostureReference`
     that respects the acceleration limits, which the IK may leave to reach the end-effector targets or to
     avoid a collision; the base follows its (ramped) velocity command and
@@ -191,7 +192,8 @@ class EEController:
             posture[self.ik.qpos_adr[name]] = value
 
         per_solve = self._steps_per_solve
-        solves = [per_solve] * (physics_steps // per_solve) + [physics_steps % per_solve] * bool(physics_steps % per_solve)
+        whole, rest = divmod(physics_steps, per_solve)
+        solves = [per_solve] * whole + ([rest] if rest else [])
         elapsed = 0
         for n in solves:
             elapsed += n

@@ -3,17 +3,19 @@ at 20 Hz, RTG turning its chunks into 250 Hz servo commands, the cameras rendere
 policy takes an observation.
 
 Clock: simulated time. A chunk observed at t arrives at t + latency, where latency is the
-inference's measured wall time (default) or an injected constant (`--latency`); when the sim runs
+inference's measured wall time (default) or an injected constant (`--latency`). When the sim runs
 faster than real time it is paced to the inference's wall clock meanwhile, so the policy's latency
-is the same in sim time as in wall time (an injected latency longer than the inference waits for it). Meanwhile the servo loop keeps executing the RTG trajectory, as on the robot. Per 250 Hz
-tick (two physics steps) the env executes the action between consecutive RTG targets
+is the same in sim time as in wall time; with an injected latency the sim waits for an inference
+that takes longer. Meanwhile the servo loop keeps executing the RTG trajectory, as on the robot. Per 250 Hz tick
+(two physics steps) the env executes the action between consecutive RTG targets
 (`AstribotEnv.actuate`); the task is judged every 50 ms (`AstribotEnv.evaluate`).
 
     astribot-async-run --policy outputs/train/.../pretrained_model --task ThrowToy --episodes 5
-        [--latency 0.12] [--record-chunks stream.npz] [--output results.json]
+        [--latency 0.12] [--executor rtg] [--record-chunks stream.npz] [--output results.json]
 
-`--record-chunks` saves the first episode's chunk stream (blending space, with arrival times) for
-`benchmarks/rtg_compare.py --chunks`.
+`--executor` swaps RTG for a baseline (synchronous, naive, ensemble, aggregate; see
+`chunk_execution`) on the same loop. `--record-chunks` saves the first episode's chunk stream
+(blending space, with arrival times) for `benchmarks/rtg_compare.py --chunks`.
 """
 
 from __future__ import annotations
@@ -34,9 +36,11 @@ import astribot_gym  # noqa: F401  (registers Astribot/* ids)
 from astribot_gym import conventions as cv
 from astribot_gym.tasks import TASKS
 from astribot_gym.wbc import WholeBodyIKConfig
+from lerobot_policy_duocore.action_stream import ActionStream
+from lerobot_policy_duocore.chunk_execution import EXECUTOR_KINDS, RTGExecutor, make_executor
 from lerobot_policy_duocore.chunk_policy import ChunkPolicy, LeRobotChunkPolicy
 from lerobot_policy_duocore.chunk_sources import RecordedChunkSource
-from lerobot_policy_duocore.rtg.action_stream import RTGActionStream
+from lerobot_policy_duocore.rtg.action_space import default_velocity_limits
 
 TICK_STEPS = cv.PHYSICS_STEPS_PER_SERVO
 TICK_DT = TICK_STEPS * cv.PHYSICS_DT
@@ -67,6 +71,7 @@ class EpisodeResult:
     observations: int
     latency_mean: float
     latency_max: float
+    paused_seconds: float
     dropped_chunks: int
     solver_fallbacks: int
     recording: RecordedChunkSource | None = field(default=None, repr=False)
@@ -88,17 +93,19 @@ class AsyncRunner:
     Args:
         env: the env, built for servo ticks (`make_runner_env`).
         policy: observation -> (T, A) chunk (`ChunkPolicy`).
-        stream: the RTG that executes the chunks (of the policy's representation).
+        stream: executes the chunks (of the policy's representation): `RTGActionStream`, or an
+            `ActionStream` over a baseline executor (`chunk_execution.make_executor`); a synchronous
+            executor is only observed once its chunk is done.
         latency: injected inference latency (s) instead of the measured one.
         inference_hz: the most observations per second (the paper's 20 Hz); inference is sequential,
             so a slower policy is observed as soon as its last chunk is in.
     """
 
-    def __init__(self, env: Any, policy: ChunkPolicy, stream: RTGActionStream, latency: float | None = None,
+    def __init__(self, env: Any, policy: ChunkPolicy, stream: ActionStream, latency: float | None = None,
                  inference_hz: float = cv.CONTROL_HZ):
         if stream.space.representation != policy.representation:
-            raise ValueError(f"the RTG stream blends {stream.space.representation} actions, the policy predicts "
-                             f"{policy.representation}")
+            raise ValueError(f"the action stream blends {stream.space.representation} actions, the policy "
+                             f"predicts {policy.representation}")
         if latency is not None and not (math.isfinite(latency) and latency >= 0):
             raise ValueError(f"latency must be a finite number >= 0, got {latency}")
         if not inference_hz > 0:
@@ -120,11 +127,10 @@ class AsyncRunner:
         self.policy.reset()
         stream.reset()
         hold = env.hold_action()
-        fps = stream.config.fps
+        executor = stream.executor
         chunks, observed_at, arrived_at, latencies = [], [], [], []
-        initial = None
         pending: _Inference | None = None
-        last_request, t, physics, judged, observations = -math.inf, 0.0, 0, 0, 0
+        last_request, t, physics, judged, observations, paused = -math.inf, 0.0, 0, 0, 0, 0
         done, success = False, False
         with ThreadPoolExecutor(max_workers=1, thread_name_prefix="policy") as worker:
             while not done and (max_seconds is None or t < max_seconds - 1e-9):
@@ -139,20 +145,20 @@ class AsyncRunner:
                         chunk, latency = pending.future.result()  # an injected latency waits for a slow policy
                         if elapsed >= latency - 1e-9:
                             stream.add_chunk(chunk, pending.observation_time, t)
-                            if initial is None:
-                                initial = stream.target(pending.observation_time - 1.0 / fps)
                             if record:
                                 chunks.append(stream.last_blended)
                                 observed_at.append(pending.observation_time)
                                 arrived_at.append(t)
                             latencies.append(elapsed)
                             pending = None
-                if pending is None and t >= last_request + self.period - 1e-9:
+                if (pending is None and t >= last_request + self.period - 1e-9
+                        and (not stream.started or executor.wants_observation(t))):
                     observation = env.observe()
                     observations += 1
                     pending = _Inference(t, worker.submit(self._infer, observation), time.perf_counter())
                     last_request = t
                 action = stream.action(t + TICK_DT) if stream.started else hold
+                paused += not stream.started or executor.paused(t)
                 env.actuate(action, TICK_STEPS)
                 physics += TICK_STEPS
                 t = physics * cv.PHYSICS_DT
@@ -163,16 +169,20 @@ class AsyncRunner:
                     done = terminated or truncated
             if pending is not None:
                 pending.future.result()  # let the last inference finish before the thread goes
-        updates = stream.rtg.updates
+        rtg = executor.rtg if isinstance(executor, RTGExecutor) else None
+        updates = rtg.updates if rtg is not None else []
         recording = None
         if record and chunks:
+            limits = rtg.velocity_limits if rtg is not None else default_velocity_limits(stream.space.representation)
             recording = RecordedChunkSource(np.stack(chunks), np.array(observed_at), np.array(arrived_at),
-                                            stream.rtg.velocity_limits.copy(), initial, fps, self.period)
+                                            np.array(limits, dtype=np.float64), stream.initial, stream.fps,
+                                            self.period)
         return EpisodeResult(
             seed=seed, success=success, sim_seconds=t, wall_seconds=time.perf_counter() - wall,
             chunks=len(latencies), observations=observations,
             latency_mean=float(np.mean(latencies)) if latencies else math.nan,
             latency_max=float(np.max(latencies)) if latencies else math.nan,
+            paused_seconds=paused * TICK_DT,
             dropped_chunks=sum(u.dropped for u in updates), solver_fallbacks=sum(bool(u.fallback) for u in updates),
             recording=recording,
         )
@@ -186,6 +196,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--seed", type=int, default=1000, help="seed of the first episode")
     parser.add_argument("--latency", type=float, default=None, help="inject this inference latency (s)")
     parser.add_argument("--inference-hz", type=float, default=cv.CONTROL_HZ)
+    parser.add_argument("--executor", default="rtg", choices=EXECUTOR_KINDS,
+                        help="how chunks are executed: RTG (the checkpoint's settings) or a baseline")
     parser.add_argument("--max-seconds", type=float, default=None, help="cut episodes after this sim time")
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--record-chunks", type=Path, default=None, help="save episode 1's chunk stream (npz)")
@@ -201,16 +213,22 @@ def main(argv: list[str] | None = None) -> list[EpisodeResult]:
     policy = LeRobotChunkPolicy.from_pretrained(args.policy, device=args.device)
     env = make_runner_env(args.task, policy.representation, policy.cameras, policy.image_size)
     policy.task = env.task_description
-    runner = AsyncRunner(env, policy, policy.rtg_stream(), latency=args.latency, inference_hz=args.inference_hz)
+    stream = policy.rtg_stream()
+    if args.executor != "rtg":
+        stream = ActionStream(make_executor(args.executor, stream.rtg.velocity_limits, stream.config),
+                              policy.representation)
+    runner = AsyncRunner(env, policy, stream, latency=args.latency, inference_hz=args.inference_hz)
     results = []
     try:
         for i in range(args.episodes):
-            result = runner.run_episode(args.seed + i, args.max_seconds, record=args.record_chunks is not None and i == 0)
+            record = args.record_chunks is not None and i == 0
+            result = runner.run_episode(args.seed + i, args.max_seconds, record=record)
             results.append(result)
             print(f"episode {i} (seed {result.seed}): {'success' if result.success else 'failure'}, "
                   f"{result.sim_seconds:.1f} s sim in {result.wall_seconds:.1f} s, {result.chunks} chunks, "
                   f"latency {result.latency_mean * 1e3:.0f} ms mean / {result.latency_max * 1e3:.0f} ms max, "
-                  f"{result.observations} observations rendered", flush=True)
+                  f"{result.observations} observations rendered, paused {result.paused_seconds:.2f} s",
+                  flush=True)
             if result.recording is not None:
                 args.record_chunks.parent.mkdir(parents=True, exist_ok=True)
                 result.recording.save(args.record_chunks)
@@ -221,7 +239,7 @@ def main(argv: list[str] | None = None) -> list[EpisodeResult]:
     print(f"success rate {rate:.0%} over {len(results)} episodes")
     if args.output:
         args.output.parent.mkdir(parents=True, exist_ok=True)
-        args.output.write_text(json.dumps({"task": args.task, "success_rate": rate,
+        args.output.write_text(json.dumps({"task": args.task, "executor": args.executor, "success_rate": rate,
                                            "episodes": [r.summary() for r in results]}, indent=2))
     return results
 

@@ -17,8 +17,6 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
-from lerobot.async_inference.configs import AGGREGATE_FUNCTIONS
-
 from lerobot_policy_duocore.rtg.config import RTGConfig
 from lerobot_policy_duocore.rtg.generator import RealTimeTrajectoryGenerator
 
@@ -31,7 +29,7 @@ def interpolate(chunk: np.ndarray, start: float, fps: float, t: float) -> np.nda
 
 
 class ChunkExecutor:
-    """Base: holds `position` until the first chunk."""
+    """Base: holds `position` until the first chunk; `reset` forgets every chunk."""
 
     name = "base"
 
@@ -42,7 +40,8 @@ class ChunkExecutor:
     def reset(self, position: Sequence[float], t: float) -> None:
         self._hold = np.asarray(position, dtype=np.float64)
 
-    def add_chunk(self, chunk: np.ndarray, observation_time: float, now: float) -> None:
+    def add_chunk(self, chunk: np.ndarray, observation_time: float, now: float) -> object:
+        """Take a chunk; returns the executor's report (an `RTGUpdate` for RTG, else None)."""
         raise NotImplementedError
 
     def command(self, t: float) -> np.ndarray:
@@ -70,6 +69,10 @@ class SynchronousExecutor(ChunkExecutor):
         self._chunk: np.ndarray | None = None
         self._start = 0.0
         self._waiting = False
+
+    def reset(self, position, t):
+        super().reset(position, t)
+        self._chunk, self._waiting = None, False
 
     def add_chunk(self, chunk, observation_time, now):
         self._chunk, self._start, self._waiting = np.asarray(chunk, dtype=np.float64), now, False
@@ -105,6 +108,10 @@ class NaiveAsyncExecutor(ChunkExecutor):
         self._chunk: np.ndarray | None = None
         self._observed = 0.0
 
+    def reset(self, position, t):
+        super().reset(position, t)
+        self._chunk = None
+
     def add_chunk(self, chunk, observation_time, now):
         self._chunk, self._observed = np.asarray(chunk, dtype=np.float64), observation_time
 
@@ -128,6 +135,10 @@ class TemporalEnsembleExecutor(ChunkExecutor):
         self.m = m
         self._chunks: list[tuple[float, np.ndarray]] = []
 
+    def reset(self, position, t):
+        super().reset(position, t)
+        self._chunks = []
+
     def add_chunk(self, chunk, observation_time, now):
         self._chunks.append((observation_time, np.asarray(chunk, dtype=np.float64)))
 
@@ -139,7 +150,10 @@ class TemporalEnsembleExecutor(ChunkExecutor):
     def command(self, t):
         covering = self._covering(t)
         if not covering:
-            return self._hold if not self._chunks else interpolate(self._chunks[-1][1], self._chunks[-1][0], self.fps, t)
+            if not self._chunks:
+                return self._hold
+            start, chunk = self._chunks[-1]
+            return interpolate(chunk, start, self.fps, t)
         weights = np.exp(-self.m * np.arange(len(covering)))
         values = np.stack([interpolate(c, s, self.fps, t) for s, c in covering])
         return weights @ values / weights.sum()
@@ -156,10 +170,18 @@ class AggregateExecutor(ChunkExecutor):
 
     name = "lerobot aggregate"
 
-    def __init__(self, fps: float = 20.0, aggregate: Callable = AGGREGATE_FUNCTIONS["weighted_average"]):
+    def __init__(self, fps: float = 20.0, aggregate: Callable | None = None):
         super().__init__(fps)
+        if aggregate is None:  # imported here: lerobot.async_inference pulls in grpc
+            from lerobot.async_inference.configs import AGGREGATE_FUNCTIONS
+
+            aggregate = AGGREGATE_FUNCTIONS["weighted_average"]
         self.aggregate = aggregate
         self._queue: dict[int, np.ndarray] = {}
+
+    def reset(self, position, t):
+        super().reset(position, t)
+        self._queue = {}
 
     def add_chunk(self, chunk, observation_time, now):
         first = int(np.ceil(observation_time * self.fps - 1e-9))
@@ -205,7 +227,7 @@ class RTGExecutor(ChunkExecutor):
         self.rtg.reset(position, time=t)
 
     def add_chunk(self, chunk, observation_time, now):
-        self.rtg.update(chunk, observation_time, now=now)
+        return self.rtg.update(chunk, observation_time, now=now)
 
     def command(self, t):
         return self.rtg.position(t)
@@ -266,3 +288,20 @@ def execute(executor: ChunkExecutor, source: ChunkSource, duration: float, rate:
         trace.paused[n] = executor.paused(t)
         progress += 0.0 if trace.paused[n] else dt
     return trace
+
+
+#: `make_executor` kinds, in the comparison's order.
+EXECUTOR_KINDS = ("synchronous", "naive", "ensemble", "aggregate", "rtg")
+
+
+def make_executor(kind: str, velocity_limits: Sequence[float], config: RTGConfig | None = None) -> ChunkExecutor:
+    """An executor by kind (`EXECUTOR_KINDS`) at the chunk rate `config.fps`; `velocity_limits` and
+    the other `config` fields are RTG's."""
+    config = config or RTGConfig()
+    if kind == "rtg":
+        return RTGExecutor(velocity_limits, config)
+    classes = {"synchronous": SynchronousExecutor, "naive": NaiveAsyncExecutor, "ensemble": TemporalEnsembleExecutor,
+               "aggregate": AggregateExecutor}
+    if kind not in classes:
+        raise ValueError(f"unknown executor {kind!r}; expected one of {EXECUTOR_KINDS}")
+    return classes[kind](config.fps)

@@ -17,7 +17,7 @@ from lerobot.processor import PolicyProcessorPipeline
 from lerobot.utils.constants import OBS_IMAGES
 
 from lerobot_policy_duocore.processor_rtg import RTGProcessorStep
-from lerobot_policy_duocore.rtg.action_stream import RTGActionStream
+from lerobot_policy_duocore.action_stream import RTGActionStream
 from lerobot_policy_duocore.rtg.config import RTGConfig
 
 
