@@ -29,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from lerobot_policy_duocore import chunk_execution as ce  # noqa: E402
+from lerobot_policy_duocore.action_stream import ActionStream, ActionStreamExecutor  # noqa: E402
 from lerobot_policy_duocore.chunk_sources import RecordedChunkSource, SyntheticChunkSource  # noqa: E402
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
 
@@ -37,8 +38,13 @@ RESULTS = Path(__file__).resolve().parent / "results"
 
 
 def executors(source) -> list[ce.ChunkExecutor]:
+    """The five executors; on a recording of actions, each behind its own `ActionStream`."""
     config = RTGConfig(fps=source.fps, output_hz=RATE)
-    return [ce.make_executor(kind, source.velocity_limits, config) for kind in ce.EXECUTOR_KINDS]
+    made = [ce.make_executor(kind, source.velocity_limits, config) for kind in ce.EXECUTOR_KINDS]
+    representation = getattr(source, "representation", "")
+    if representation:
+        return [ActionStreamExecutor(ActionStream(e, representation)) for e in made]
+    return made
 
 
 def metrics(trace: ce.ExecutionTrace, fps: float, limits: np.ndarray) -> dict:
@@ -101,7 +107,8 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--duration", type=float, default=10.0, help="seconds of synthetic stream")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--chunks", type=Path, help="replay a recorded chunk stream (npz) instead")
-    parser.add_argument("--dim", type=int, default=0, help="action dimension to plot")
+    parser.add_argument("--dim", type=int, default=None,
+                        help="dimension to plot (default: 0, or the one RTG moves most in a recording)")
     parser.add_argument("--output-dir", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
     if args.chunks:
@@ -110,22 +117,26 @@ def main(argv: list[str] | None = None) -> dict:
     else:
         source = SyntheticChunkSource(duration=args.duration, seed=args.seed)
         described = f"synthetic: {source}"
-    if not 0 <= args.dim < source.dim:
+    if args.dim is not None and not 0 <= args.dim < source.dim:
         parser.error(f"--dim must be in [0, {source.dim})")
     limits = np.asarray(source.velocity_limits, dtype=np.float64)
     traces = [ce.execute(e, source, source.duration, RATE) for e in executors(source)]
+    if args.dim is None:  # a recording: the dimension RTG moved most, relative to its limit
+        args.dim = int(np.argmax(np.ptp(traces[-1].commands, axis=0) / limits)) if args.chunks else 0
     rows = {trace.name: metrics(trace, source.fps, limits) for trace in traces}
     args.output_dir.mkdir(parents=True, exist_ok=True)
     figures = plot(traces, limits, source.fps, args.dim, args.output_dir)
 
     header = (f"{'method':22s} {'max|v|':>8s} {'>limit':>7s} {'max join':>9s} {'RMS jerk':>10s} "
               f"{'mean dev':>9s} {'paused s':>9s}")
-    print(f"chunk stream: {described}\nvelocity limit: {limits.max():g} /s, command rate {RATE:g} Hz\n{header}")
+    print(f"chunk stream: {described}\nplotted dimension {args.dim}, its velocity limit {limits[args.dim]:g} /s, "
+          f"command rate {RATE:g} Hz\n{header}")
     for name, r in rows.items():
         print(f"{name:22s} {r['max_abs_velocity']:8.3f} {str(r['exceeds_velocity_limit']):>7s} "
               f"{r['max_jump_at_join']:9.4f} {r['rms_jerk']:10.1f} {r['mean_deviation_from_chunks']:9.4f} "
               f"{r['paused_s']:9.2f}")
-    results = {"source": described, "rate_hz": RATE, "velocity_limits": limits.tolist(), "methods": rows,
+    results = {"source": described, "rate_hz": RATE, "velocity_limits": limits.tolist(), "plotted_dim": args.dim,
+               "methods": rows,
                "figures": [str(p) for p in figures]}
     path = args.output_dir / "rtg_compare.json"
     path.write_text(json.dumps(results, indent=2))

@@ -44,16 +44,15 @@ class EEController:
     head within its joint range; grippers in [0, 1]. NaN / inf or a wrong shape raise ValueError.
 
     Execution: the controller keeps a target pose per arm and a torso target; deltas apply to these
-    targets (so replaying recorded actions reproduces the target trajectory exactly). A hand target never
-    leads the commanded pose by more than EE_TARGET_LEASH, so unreachable targets do not wind up; the
-    torso target stays within the joint ranges. Within a step the IK's targets move from the commanded
-    pose to the new target along the SE(3) geodesic; the IK runs `rate_hz` times per second on the
-    commanded configuration (once per tick at 250 Hz servo ticks with `rate_hz=250`), and its joint
-    velocities are the servo rates. The torso
-    and head commands are posture targets (the head's a stiff one), approached by a `PostureReference`
-    that respects the acceleration limits, which the IK may leave to reach the end-effector targets or to
-    avoid a collision; the base follows its (ramped) velocity command and
-    carries the end-effector targets, which live in the base frame.
+    targets (so replaying recorded actions reproduces the target trajectory exactly). A hand target
+    never leads the commanded pose by more than EE_TARGET_LEASH, so unreachable targets do not wind up;
+    the torso target stays within the joint ranges. Within a step the IK's targets move from the
+    commanded pose to the new target along the SE(3) geodesic; the IK runs `rate_hz` times per second on
+    the commanded configuration (once per tick at 250 Hz servo ticks with `rate_hz=250`), and its joint
+    velocities are the servo rates. The torso and head commands are posture targets (the head's a stiff
+    one), approached by a `PostureReference` that respects the acceleration limits, which the IK may
+    leave to reach the end-effector targets or to avoid a collision; the base follows its (ramped)
+    velocity command and carries the end-effector targets, which live in the base frame.
     """
 
     def __init__(

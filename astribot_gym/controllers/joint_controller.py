@@ -24,8 +24,8 @@ class JointController:
     Within the step (50 ms; `physics_steps` shorter for 250 Hz servo ticks) each servo target moves
     linearly from its current value to the command, at most at the joint's velocity limit (the
     actuator's ctrl range), so a command that is further away than one step allows is reached over the
-    following steps. The base velocity command is ramped at
-    2 m/s^2 (planar) and 4 rad/s^2 (yaw), then held for the step.
+    following steps. The base velocity command is ramped at 2 m/s^2 (planar) and 4 rad/s^2 (yaw), then
+    held for the step.
     """
 
     def __init__(self, robot: S1):

@@ -67,6 +67,11 @@ class ActionStream:
         self.last_blended = blended
         return self.executor.add_chunk(blended, observation_time, now)
 
+    @property
+    def issued(self) -> np.ndarray | None:
+        """The last issued target (blending space)."""
+        return self._issued
+
     def target(self, t: float) -> np.ndarray:
         """The executor's target at time t, in the blending space."""
         return self.executor.command(t)
@@ -100,6 +105,42 @@ class ActionStream:
             return self._history[-1][1]
         (t0, a), (t1, b) = self._history[i - 1], self._history[i]
         return a + (t - t0) / (t1 - t0) * (b - a) if t1 > t0 else b
+
+
+class ActionStreamExecutor(ChunkExecutor):
+    """An `ActionStream` as a `ChunkExecutor` (for `chunk_execution.execute`): chunks of actions in,
+    the issued blending-space targets out. Each command issues its target, so delta chunks compose
+    from what this executor issued, as on a robot."""
+
+    def __init__(self, stream: ActionStream):
+        super().__init__(stream.fps)
+        self.stream = stream
+        self.name = stream.executor.name
+
+    def reset(self, position, t):
+        super().reset(position, t)
+        self.stream.reset()
+
+    def add_chunk(self, chunk, observation_time, now):
+        return self.stream.add_chunk(chunk, observation_time, now)
+
+    def command(self, t):
+        if not self.stream.started:
+            return self._hold
+        self.stream.action(t)
+        return self.stream.issued
+
+    def wants_observation(self, t):
+        return not self.stream.started or self.stream.executor.wants_observation(t)
+
+    def paused(self, t):
+        return not self.stream.started or self.stream.executor.paused(t)
+
+    def placement(self, observation_time, now):
+        return self.stream.executor.placement(observation_time, now)
+
+    def executed_chunk(self, chunk):
+        return self.stream.last_blended
 
 
 class RTGActionStream(ActionStream):

@@ -14,8 +14,8 @@ that takes longer. Meanwhile the servo loop keeps executing the RTG trajectory, 
         [--latency 0.12] [--executor rtg] [--record-chunks stream.npz] [--output results.json]
 
 `--executor` swaps RTG for a baseline (synchronous, naive, ensemble, aggregate; see
-`chunk_execution`) on the same loop. `--record-chunks` saves the first episode's chunk stream
-(blending space, with arrival times) for `benchmarks/rtg_compare.py --chunks`.
+`chunk_execution`) on the same loop. `--record-chunks` saves the first episode's chunk stream (the
+policy's actions with their observation and arrival times) for `benchmarks/rtg_compare.py --chunks`.
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ class AsyncRunner:
                         if elapsed >= latency - 1e-9:
                             stream.add_chunk(chunk, pending.observation_time, t)
                             if record:
-                                chunks.append(stream.last_blended)
+                                chunks.append(np.asarray(chunk, dtype=np.float64))
                                 observed_at.append(pending.observation_time)
                                 arrived_at.append(t)
                             latencies.append(elapsed)
@@ -176,13 +176,13 @@ class AsyncRunner:
             limits = rtg.velocity_limits if rtg is not None else default_velocity_limits(stream.space.representation)
             recording = RecordedChunkSource(np.stack(chunks), np.array(observed_at), np.array(arrived_at),
                                             np.array(limits, dtype=np.float64), stream.initial, stream.fps,
-                                            self.period)
+                                            self.period, stream.space.representation)
         return EpisodeResult(
             seed=seed, success=success, sim_seconds=t, wall_seconds=time.perf_counter() - wall,
             chunks=len(latencies), observations=observations,
             latency_mean=float(np.mean(latencies)) if latencies else math.nan,
             latency_max=float(np.max(latencies)) if latencies else math.nan,
-            paused_seconds=paused * TICK_DT,
+            paused_seconds=float(paused * TICK_DT),
             dropped_chunks=sum(u.dropped for u in updates), solver_fallbacks=sum(bool(u.fallback) for u in updates),
             recording=recording,
         )
@@ -208,8 +208,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     return args
 
 
-def main(argv: list[str] | None = None) -> list[EpisodeResult]:
-    args = parse_args(argv)
+def run(args: argparse.Namespace) -> list[EpisodeResult]:
+    """Run the episodes `args` asks for; prints a line per episode and writes `--output`."""
     policy = LeRobotChunkPolicy.from_pretrained(args.policy, device=args.device)
     env = make_runner_env(args.task, policy.representation, policy.cameras, policy.image_size)
     policy.task = env.task_description
@@ -242,6 +242,10 @@ def main(argv: list[str] | None = None) -> list[EpisodeResult]:
         args.output.write_text(json.dumps({"task": args.task, "executor": args.executor, "success_rate": rate,
                                            "episodes": [r.summary() for r in results]}, indent=2))
     return results
+
+
+def main(argv: list[str] | None = None) -> None:
+    run(parse_args(argv))
 
 
 if __name__ == "__main__":

@@ -17,8 +17,10 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
+
 from lerobot_policy_duocore.rtg.config import RTGConfig
 from lerobot_policy_duocore.rtg.generator import RealTimeTrajectoryGenerator
+from lerobot_policy_duocore.rtg.trajectory import ORDER
 
 
 def interpolate(chunk: np.ndarray, start: float, fps: float, t: float) -> np.ndarray:
@@ -56,6 +58,10 @@ class ChunkExecutor:
     def placement(self, observation_time: float, now: float) -> float:
         """When step 0 of a chunk observed at `observation_time`, arriving `now`, is executed."""
         return observation_time
+
+    def executed_chunk(self, chunk: np.ndarray) -> np.ndarray:
+        """The last chunk handed over, as executed (in the command space)."""
+        return chunk
 
 
 class SynchronousExecutor(ChunkExecutor):
@@ -233,8 +239,9 @@ class RTGExecutor(ChunkExecutor):
         return self.rtg.position(t)
 
     def paused(self, t):
+        """Past the last chunk's end (where the trajectory holds its repeated last control point)."""
         traj = self.rtg.trajectory
-        return traj is None or t > traj.grid_time(traj.last - 4)
+        return traj is None or t > traj.grid_time(traj.last - ORDER)
 
 
 class ChunkSource(Protocol):
@@ -251,7 +258,7 @@ class ChunkSource(Protocol):
 @dataclass
 class ExecutionTrace:
     """One executor's command stream: `commands[n]` at `times[n]`, whether it was `paused`, and the
-    chunks it received as (placement time of step 0, arrival time, chunk)."""
+    chunks it executed as (placement time of step 0, arrival time, chunk in the command space)."""
 
     name: str
     times: np.ndarray
@@ -279,7 +286,7 @@ def execute(executor: ChunkExecutor, source: ChunkSource, duration: float, rate:
         if pending is not None and t >= pending[1] - 1e-12:
             observed, _, chunk = pending
             executor.add_chunk(chunk, observed, t)
-            trace.chunks.append((executor.placement(observed, t), t, chunk))
+            trace.chunks.append((executor.placement(observed, t), t, executor.executed_chunk(chunk)))
             pending = None
         if pending is None and t >= last_request + source.period - 1e-9 and executor.wants_observation(t):
             pending = (t, t + source.latency(requests), source.predict(requests, progress))

@@ -89,9 +89,12 @@ class RecordedChunkSource:
     """Chunks recorded from a rollout, replayed in order with their recorded latencies.
 
     File (npz): `chunks` (K, T, D), `observation_time` (K,), `arrival_time` (K,), `velocity_limits`
-    (D,), `initial_position` (D,), `fps` () and `period` () (the recording's shortest time between
-    requests, which a replay keeps). A replay that observes at other times re-stamps chunk k
-    with its own observation time (its content is what the policy predicted then).
+    (D,) of the executors' space, `initial_position` (D,), `fps` (), `period` () (the recording's
+    shortest time between requests, which a replay keeps) and `representation` (): the chunks'
+    action representation ("" if they are already in the executors' space). Chunks of a
+    representation are executed through `action_stream.ActionStream`, so each executor composes
+    delta chunks from its own issued targets. A replay that observes at other times re-stamps
+    chunk k with its own observation time (its content is what the policy predicted then).
     """
 
     chunks: np.ndarray
@@ -101,6 +104,7 @@ class RecordedChunkSource:
     start: np.ndarray
     fps: float
     period: float
+    representation: str = ""
 
     @classmethod
     def load(cls, path: str | Path) -> RecordedChunkSource:
@@ -110,7 +114,8 @@ class RecordedChunkSource:
             if missing:
                 raise ValueError(f"{path}: not a chunk recording, missing {sorted(missing)}")
             source = cls(f["chunks"], f["observation_time"], f["arrival_time"], f["velocity_limits"],
-                         f["initial_position"], float(f["fps"]), float(f["period"]))
+                         f["initial_position"], float(f["fps"]), float(f["period"]),
+                         str(f["representation"]) if "representation" in f.files else "")
         if source.chunks.ndim != 3 or len(source.chunks) != len(source.observation_time):
             raise ValueError(f"{path}: chunks must be (K, T, D) with one observation time each")
         return source
@@ -118,7 +123,7 @@ class RecordedChunkSource:
     def save(self, path: str | Path) -> None:
         np.savez(path, chunks=self.chunks, observation_time=self.observation_time, arrival_time=self.arrival_time,
                  velocity_limits=self.velocity_limits, initial_position=self.start, fps=self.fps,
-                 period=self.period)
+                 period=self.period, representation=self.representation)
 
     @property
     def dim(self) -> int:
