@@ -19,7 +19,9 @@ from lerobot.datasets.lerobot_dataset import LeRobotDataset  # noqa: E402
 from astribot_gym import conventions as cv  # noqa: E402
 from astribot_gym.recording import ACTION_COLUMNS, dataset_features  # noqa: E402
 from astribot_gym.tasks import get_task  # noqa: E402
-from lerobot_policy_duocore.data import collect, replay  # noqa: E402
+from astribot_gym.recording import record_episode  # noqa: E402
+from lerobot_policy_duocore.data import collect, replay, write_journal  # noqa: E402
+from lerobot_policy_duocore.data.episode_writer import EpisodeWriter  # noqa: E402
 
 from conftest import TINY_REPO as REPO  # noqa: E402
 
@@ -81,9 +83,12 @@ def test_lerobot_dataset_viz_opens_an_episode(tiny_dataset, tmp_path):
     assert rrd.stat().st_size > 10_000
 
 
-def _episodes_on_disk(root: Path) -> int:
+def _committed_episodes(root: Path) -> int:
+    """Episodes on disk whose write has completed (none is in progress when the journal is absent)."""
     info = root / "meta" / "info.json"
-    return json.loads(info.read_text())["total_episodes"] if info.exists() else 0
+    if not info.exists() or (root / write_journal.JOURNAL).exists():
+        return 0
+    return json.loads(info.read_text())["total_episodes"]
 
 
 def test_killed_collector_keeps_saved_episodes_and_resumes(tmp_path):
@@ -93,13 +98,14 @@ def test_killed_collector_keeps_saved_episodes_and_resumes(tmp_path):
            "--workers", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 240
-    while _episodes_on_disk(root) < 1 and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.2)
+    while _committed_episodes(root) < 1 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)  # kill at some later point, possibly in the middle of the next write
     os.killpg(proc.pid, signal.SIGKILL)  # the collector and its worker, mid-run
     proc.wait()
-    saved = _episodes_on_disk(root)
+    write_journal.recover(root)  # what --resume does first: undo a write the kill interrupted
+    saved = LeRobotDataset(REPO, root=root).num_episodes
     assert 1 <= saved < 3
-    assert LeRobotDataset(REPO, root=root).num_episodes == saved
     with pytest.raises(FileExistsError, match="--resume"):
         collect.collect(collect.parse_args(cmd[1:]))
     collect.main(cmd[1:] + ["--resume"])
@@ -107,6 +113,31 @@ def test_killed_collector_keeps_saved_episodes_and_resumes(tmp_path):
     assert ds.num_episodes == 3
     assert len(ds.hf_dataset.select_columns(["episode_seed"]).unique("episode_seed")) == 3
     ds[len(ds) - 1]  # the last frame decodes
+
+
+def test_a_write_interrupted_anywhere_is_undone(tmp_path, monkeypatch):
+    """A crash inside LeRobot's save/finalize (after info.json already counts the episode) loses only
+    that episode: recovery brings back a dataset that loads with the earlier ones."""
+    root = tmp_path / "ThrowToy"
+    records = [record_episode("ThrowToy", seed=s, image_size=(32, 32)) for s in (0, 1)]
+    writer = EpisodeWriter(REPO, root, (32, 32))
+    writer.write(records[0])
+
+    def crash(self):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(LeRobotDataset, "finalize", crash)
+    with pytest.raises(KeyboardInterrupt):
+        writer.write(records[1])
+    assert json.loads((root / "meta" / "info.json").read_text())["total_episodes"] == 2  # the claim
+    monkeypatch.undo()
+    assert write_journal.recover(root)
+    ds = LeRobotDataset(REPO, root=root)
+    assert ds.num_episodes == 1 and ds[len(ds) - 1]["episode_index"] == 0
+    writer = EpisodeWriter(REPO, root, (32, 32), resume=True)
+    writer.write(records[1])
+    writer.close()
+    assert LeRobotDataset(REPO, root=root).num_episodes == 2
 
 
 def test_collect_rejects_bad_arguments(tmp_path):

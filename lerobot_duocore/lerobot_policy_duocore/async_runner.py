@@ -205,6 +205,12 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error("--episodes must be at least 1")
+    if args.latency is not None and not args.latency >= 0:
+        parser.error("--latency must be >= 0 (seconds)")
+    if not args.inference_hz > 0 or (args.max_seconds is not None and not args.max_seconds > 0):
+        parser.error("--inference-hz and --max-seconds must be positive")
+    if not (args.policy / "config.json").is_file():
+        parser.error(f"--policy {args.policy} is not a LeRobot pretrained_model folder (no config.json)")
     return args
 
 

@@ -8,6 +8,7 @@ from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
 from astribot_gym import conventions as cv
 from astribot_gym.recording import EpisodeRecord, dataset_features
+from lerobot_policy_duocore.data import write_journal
 
 
 class EpisodeWriter:
@@ -16,7 +17,9 @@ class EpisodeWriter:
     LeRobot v3 streams episodes into shared parquet / mp4 files that are only valid once `finalize()`
     closes them, so a killed recorder would lose everything since the last finalize. Finalizing after
     every episode (and `LeRobotDataset.resume` to continue, which starts new files) bounds a crash's loss
-    to the episode being recorded.
+    to the episode being recorded, and `write_journal` makes each write all-or-nothing: a crash in the
+    middle of one is undone when the dataset is opened again (`resume=True` does it; so does
+    `write_journal.recover(root)`).
     """
 
     def __init__(
@@ -34,6 +37,7 @@ class EpisodeWriter:
         if exists and not resume:
             raise FileExistsError(f"{self.root} already holds a dataset; pass --resume to add to it")
         if exists:
+            write_journal.recover(self.root)
             self.dataset = LeRobotDataset.resume(repo_id, root=self.root)
             expected = dataset_features(cameras, image_size, use_videos)
             missing = set(expected) - set(self.dataset.meta.features)
@@ -60,10 +64,12 @@ class EpisodeWriter:
         return sorted(int(s) for s in seeds)
 
     def write(self, record: EpisodeRecord) -> None:
+        write_journal.begin(self.root)
         for frame in record.frames:
             self.dataset.add_frame({**frame, "task": record.instruction})
         self.dataset.save_episode()
         self.dataset.finalize()
+        write_journal.commit(self.root)
         self.dataset = LeRobotDataset.resume(self.repo_id, root=self.root)
 
     def close(self) -> None:
