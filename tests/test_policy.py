@@ -16,11 +16,14 @@ from lerobot.configs import FeatureType, PolicyFeature  # noqa: E402
 from lerobot.datasets.factory import resolve_delta_timestamps  # noqa: E402
 from lerobot.datasets.lerobot_dataset import LeRobotDataset, LeRobotDatasetMetadata  # noqa: E402
 from lerobot.policies.factory import get_policy_class, make_policy, make_pre_post_processors  # noqa: E402
+from lerobot.processor import TransitionKey, create_transition  # noqa: E402
 
 from astribot_gym import conventions as cv  # noqa: E402
 from conftest import TINY_REPO  # noqa: E402
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig  # noqa: E402
 from lerobot_policy_duocore.modeling_duocore import DuoCorePolicy  # noqa: E402
+from lerobot_policy_duocore.processor_rtg import RTGProcessorStep  # noqa: E402
+from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
 
 BIN = Path(sys.executable).parent
 #: A small model on 32x32 views: the same architecture, fast enough for CPU tests.
@@ -182,6 +185,47 @@ def test_checkpoint_reloads_to_identical_outputs(tiny_dataset, tmp_path):
     pre2, post2 = make_pre_post_processors(reloaded.config, pretrained_path=str(tmp_path))
     got = post2(reloaded.predict_action_chunk(pre2(first_batch(dataset, batch_size=2)), noise=noise))
     torch.testing.assert_close(got, expected, rtol=0, atol=0)
+
+
+def test_rtg_step_reloads_with_the_postprocessor_and_blends_identically(tiny_dataset, tmp_path):
+    limits = [1.0] * 29
+    policy, pre, post, _ = from_dataset(tiny_dataset, rtg=RTGConfig(smoothing=5.0, blend_decay=0.1),
+                                        rtg_velocity_limits=limits)
+    pre.save_pretrained(tmp_path)
+    post.save_pretrained(tmp_path)
+    _, reloaded = make_pre_post_processors(policy.config, pretrained_path=str(tmp_path))
+    (step,) = [s for s in reloaded.steps if isinstance(s, RTGProcessorStep)]
+    assert step.rtg["smoothing"] == 5.0 and step.rtg["blend_decay"] == 0.1 and step.velocity_limits == limits
+    chunks = torch.randn(3, 2, 32, 29, generator=torch.Generator().manual_seed(0)) * 0.1
+    outputs = []
+    for pipeline in (post, reloaded):
+        got = []
+        for k, chunk in enumerate(chunks):  # a chunk every 0.4 s, arriving 0.1 s after its observation
+            transition = create_transition(action=chunk, complementary_data={"observation_time": 0.4 * k,
+                                                                             "now": 0.4 * k + 0.1})
+            got.append(pipeline._forward(transition)[TransitionKey.ACTION])
+        outputs.append(torch.stack(got))
+    assert outputs[0].shape == (3, 2, 32, 29) and torch.isfinite(outputs[0]).all()
+    torch.testing.assert_close(outputs[0], outputs[1], atol=1e-3, rtol=0)  # t2 is measured: tiny differences
+    single = torch.randn(2, 29)
+    torch.testing.assert_close(step(create_transition(action=single))[TransitionKey.ACTION], single)  # passes
+    step.reset()
+    assert step.streams() == []
+
+
+def test_select_action_executes_chunks_through_rtg_within_its_limits(tiny_dataset):
+    """The policy's action queue issues RTG's targets: consecutive torso targets (summed deltas) never
+    move faster than the limits, even when each new chunk disagrees with the last."""
+    limits = [5.0] * 29
+    limits[3:7] = [0.2] * 4  # torso: 0.2 rad/s
+    policy, pre, post, dataset = from_dataset(tiny_dataset, n_action_steps=4, rtg_velocity_limits=limits)
+    policy.eval()
+    batch = pre(first_batch(dataset, batch_size=1))
+    actions = torch.stack([post(policy.select_action(batch)) for _ in range(40)])[:, 0]
+    torso_speed = actions[:, 3:7].abs() * 20  # deltas per 50 ms step -> rad/s
+    assert torch.isfinite(actions).all() and torso_speed.max() <= 0.2 * (1 + 1e-4)
+    policy.reset()
+    assert policy._streams == []
 
 
 @pytest.mark.parametrize("representation", ["joint", "ee_abs"])

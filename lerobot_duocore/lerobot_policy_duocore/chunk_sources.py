@@ -1,5 +1,5 @@
 """Streams of timestamped action chunks to compare chunk executors on: a documented synthetic
-policy, and chunks recorded from a real policy rollout (`astribot_gym`'s async runner writes them).
+policy, and chunks recorded from a real policy rollout (`astribot-async-run --record-chunks`).
 
 A source answers request k, observed at task progress s (the time the robot has spent moving; see
 `chunk_execution.execute`), with a (T, D) chunk whose step i is meant for i / fps after the
@@ -24,7 +24,7 @@ class SyntheticChunkSource:
     motion (an abrupt observation shift). A chunk observed at progress s predicts
     p(s + i / fps) + o_k + e_ki (switches after s not yet seen) with a per-chunk offset
     o_k ~ N(0, shift^2) (the observation differs from the last one: the chunks disagree) and
-    intra-chunk jitter e_ki ~ N(0, jitter^2). Latency ~ U(latency) per request; `period` is the
+    intra-chunk jitter e_ki ~ N(0, jitter^2). Latency ~ U(latency_range) per request; `period` is the
     intended inference period (the paper's 10 Hz, whose latency makes it ~7 Hz effective).
     Deterministic given `seed`: request k always gets the same noise and latency.
     """
