@@ -84,12 +84,12 @@ def plot(traces: list[ce.ExecutionTrace], limits: np.ndarray, fps: float, dim: i
             if kind == "trajectories":
                 for k, (start, _, chunk) in enumerate(trace.chunks):
                     ax.plot(start + np.arange(len(chunk)) / fps, chunk[:, dim], color=colors(k % 10), lw=0.8, alpha=0.7)
-                ax.plot(trace.times, trace.commands[:, dim], color="red", lw=1.6, label="executed")
+                ax.plot(trace.times, trace.commands[:, dim], color="red", lw=1.6)  # executed
                 ax.set_ylabel("action")
             else:
                 velocity = np.diff(trace.commands[:, dim]) * RATE
                 ax.plot(trace.times[1:], velocity, color="red", lw=1.0)
-                for sign in (-1, 1):
+                for sign in (-1, 1):  # RTG's velocity limit
                     ax.axhline(sign * limits[dim], color="k", ls="--", lw=0.8)
                 ax.set_ylabel("velocity (/s)")
             ax.set_title(trace.name, fontsize=10, loc="left")
@@ -137,7 +137,7 @@ def main(argv: list[str] | None = None) -> dict:
               f"{r['paused_s']:9.2f}")
     results = {"source": described, "rate_hz": RATE, "velocity_limits": limits.tolist(), "plotted_dim": args.dim,
                "methods": rows,
-               "figures": [str(p) for p in figures]}
+               "figures": [p.name for p in figures]}
     path = args.output_dir / "rtg_compare.json"
     path.write_text(json.dumps(results, indent=2))
     print(f"wrote {path} and {', '.join(str(p) for p in figures)}")

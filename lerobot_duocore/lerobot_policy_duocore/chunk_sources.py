@@ -110,20 +110,21 @@ class RecordedChunkSource:
     def load(cls, path: str | Path) -> RecordedChunkSource:
         with np.load(path) as f:
             missing = {"chunks", "observation_time", "arrival_time", "velocity_limits", "initial_position",
-                       "fps", "period"} - set(f.files)
+                       "fps", "period", "representation"} - set(f.files)
             if missing:
                 raise ValueError(f"{path}: not a chunk recording, missing {sorted(missing)}")
             source = cls(f["chunks"], f["observation_time"], f["arrival_time"], f["velocity_limits"],
                          f["initial_position"], float(f["fps"]), float(f["period"]),
-                         str(f["representation"]) if "representation" in f.files else "")
+                         str(f["representation"]))
         if source.chunks.ndim != 3 or len(source.chunks) != len(source.observation_time):
             raise ValueError(f"{path}: chunks must be (K, T, D) with one observation time each")
         return source
 
     def save(self, path: str | Path) -> None:
-        np.savez(path, chunks=self.chunks, observation_time=self.observation_time, arrival_time=self.arrival_time,
-                 velocity_limits=self.velocity_limits, initial_position=self.start, fps=self.fps,
-                 period=self.period, representation=self.representation)
+        np.savez_compressed(path, chunks=self.chunks, observation_time=self.observation_time,
+                            arrival_time=self.arrival_time, velocity_limits=self.velocity_limits,
+                            initial_position=self.start, fps=self.fps, period=self.period,
+                            representation=self.representation)
 
     @property
     def dim(self) -> int:
