@@ -12,6 +12,7 @@ chunk's step 0. `execute` runs one executor against a chunk source on a simulate
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -30,7 +31,7 @@ def interpolate(chunk: np.ndarray, start: float, fps: float, t: float) -> np.nda
     return chunk[i] + (x - i) * (chunk[i + 1] - chunk[i])
 
 
-class ChunkExecutor:
+class ChunkExecutor(ABC):
     """Base: holds `position` until the first chunk; `reset` forgets every chunk."""
 
     name = "base"
@@ -42,12 +43,13 @@ class ChunkExecutor:
     def reset(self, position: Sequence[float], t: float) -> None:
         self._hold = np.asarray(position, dtype=np.float64)
 
+    @abstractmethod
     def add_chunk(self, chunk: np.ndarray, observation_time: float, now: float) -> object:
         """Take a chunk; returns the executor's report (an `RTGUpdate` for RTG, else None)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def command(self, t: float) -> np.ndarray:
-        raise NotImplementedError
+        """The command at time t."""
 
     def wants_observation(self, t: float) -> bool:
         return True
