@@ -115,3 +115,7 @@ def test_checkpoint_runs_through_the_cli_and_its_stream_feeds_rtg_compare(tiny_d
     subprocess.run(cmd, check=True, capture_output=True, timeout=300)
     results = json.loads((tmp_path / "rtg_compare.json").read_text())["methods"]
     assert not results["RTG"]["exceeds_velocity_limit"]
+    async_runner.main(["--policy", str(checkpoint), "--task", "ThrowToy", "--max-seconds", "0.5", "--latency", "0.1",
+                       "--executor", "ensemble", "--output", str(out)])
+    baseline = json.loads(out.read_text())
+    assert baseline["executor"] == "ensemble" and baseline["episodes"][0]["chunks"] >= 3
