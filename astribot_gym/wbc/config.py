@@ -24,8 +24,8 @@ class WholeBodyIKConfig:
             pitch joint (torso_1..3) / the waist yaw (torso_4) / an arm or head joint to reach its
             velocity limit from rest (s); sets the acceleration limits so the torso's effort limits are
             respected when it carries the upper body. Joint ranges are approached exponentially at a rate
-            (1/s) the slowest of these decelerations can follow: 0.9 / torso_acceleration_time (mink
-            ConfigurationLimit gain = rate / rate_hz), so braking at a joint limit never needs more.
+            (1/s) the slowest of these decelerations can follow: 0.9 / torso_acceleration_time (range
+            gain of `JointBoxLimit` = rate / rate_hz), so braking at a joint limit never needs more.
         collision_min_distance / collision_detection_distance: self-collision margins (m). A pair
             entering the detection distance may approach at collision_rate * (detection - min), so
             the band has to leave the arms room to brake from full speed.

@@ -14,10 +14,11 @@ from scipy import sparse
 
 from astribot_gym import conventions as cv
 from astribot_gym.robot import ROBOT_XML
-from astribot_gym.wbc.acceleration_limit import AccelerationLimit
+from astribot_gym.wbc.collision_limit import CollisionLimit
 from astribot_gym.wbc.collision_step_guard import CollisionStepGuard
 from astribot_gym.wbc.com_tipping_limit import ComTippingLimit
 from astribot_gym.wbc.config import WholeBodyIKConfig
+from astribot_gym.wbc.joint_box_limit import JointBoxLimit
 from astribot_gym.wbc.self_collision import floor_pairs, self_collision_pairs
 
 #: The DoF the IK moves: torso, head and both arms. Base and fingers are inputs.
@@ -59,10 +60,11 @@ class WholeBodyIK:
 
     with frame tasks :math:`e_a` for ``ee_left`` / ``ee_right`` (world-frame targets), a posture task
     pulling torso and head to their commanded posture and the arms to a nominal posture, and LM damping,
-    subject
-    to mink's joint-range and velocity limits (fact-table limits), collision avoidance between the arm,
-    torso, head and base geoms and between the arms and the floor, `ComTippingLimit` and `AccelerationLimit`. Base pose and fingers are
-    frozen at their given values, so the QP is reduced to the 20 free DoF before qpsolvers solves it.
+    subject to the joint range, velocity (fact-table) and acceleration limits (`JointBoxLimit`: the
+    QP's variable bounds), collision avoidance between the arm, torso, head and base geoms
+    (`CollisionLimit`) and between the arms and the floor (mink's), and `ComTippingLimit`. Base pose
+    and fingers are frozen at their given values, so the QP is reduced to the 20 free DoF before
+    qpsolvers solves it; general rows that no step within the bounds can violate are dropped.
     Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
     harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
     limit needs brake harder; if that fails too, the step returns zero velocity (hold) and counts a
@@ -81,6 +83,8 @@ class WholeBodyIK:
         self.qpos_adr = {n: int(m.jnt_qposadr[m.joint(n).id]) for n in cv.DOF_NAMES[:23]}
         self.free_dofs = np.array([m.jnt_dofadr[m.joint(n).id] for n in IK_DOFS])
         self.free_qpos = np.array([self.qpos_adr[n] for n in IK_DOFS])
+        #: Flat indices of the free DoF's block of an (nv, nv) matrix.
+        self._free_block = (self.free_dofs[:, None] * m.nv + self.free_dofs[None, :]).ravel()
         self.frame_tasks = {
             arm: mink.FrameTask(
                 f"ee_{arm}", "site", position_cost=config.position_cost,
@@ -98,22 +102,21 @@ class WholeBodyIK:
         self.posture_task = mink.PostureTask(m, cost=posture_cost)
         velocities = {n: config.velocity_scale * m.actuator(n).ctrlrange[1] for n in IK_DOFS}
         self.com_limit = ComTippingLimit(m, margin=config.com_margin, gain=config.com_rate / config.rate_hz)
-        self.acceleration_limit = AccelerationLimit(
-            m,
-            {n: v / config.acceleration_time(n) for n, v in velocities.items()},
+        self.joint_limits = JointBoxLimit(
+            m, IK_DOFS, velocities, {n: v / config.acceleration_time(n) for n, v in velocities.items()},
+            range_gain=0.9 / (config.torso_acceleration_time * config.rate_hz),
         )
-        self_collision = mink.CollisionAvoidanceLimit(
+        self.self_collision = CollisionLimit(
             m,
             self_collision_pairs(m),
             gain=config.collision_rate / config.rate_hz**2,
             minimum_distance_from_collisions=config.collision_min_distance,
             collision_detection_distance=config.collision_detection_distance,
         )
-        self.collision_guard = CollisionStepGuard(m, self_collision.geom_id_pairs, config.collision_guard_distance)
+        self.collision_guard = CollisionStepGuard(m, self.self_collision.pairs, config.collision_guard_distance)
+        #: Limits with general rows (the joint limits are the QP's bounds).
         self.limits = [
-            mink.ConfigurationLimit(m, gain=0.9 / (config.torso_acceleration_time * config.rate_hz)),
-            mink.VelocityLimit(m, velocities),
-            self_collision,
+            self.self_collision,
             mink.CollisionAvoidanceLimit(
                 m,
                 floor_pairs(m),
@@ -127,11 +130,10 @@ class WholeBodyIK:
         self.solves = 0
         self.braking_fallbacks = 0
         self.failures = 0
-        self._velocity = np.zeros(m.nv)
 
     def reset(self) -> None:
         """Forget the previous velocity (the acceleration limit restarts from rest)."""
-        self.acceleration_limit.reset()
+        self.joint_limits.reset()
 
     def solve(
         self,
@@ -156,50 +158,63 @@ class WholeBodyIK:
         self.posture_task.set_target(posture)
         tasks = [*self.frame_tasks.values(), self.posture_task]
         problem = mink.build_ik(self.configuration, tasks, dt, self.config.damping, self.limits)
-        bounds = self.acceleration_limit.compute_qp_inequalities(self.configuration, dt)
-        x = self._solve_reduced(problem, bounds)
+        lb, ub = self.joint_limits.bounds(q, dt)
+        acceleration = self.joint_limits.acceleration(dt)
+        x = self._solve_reduced(problem, lb, ub, acceleration)
         if x is None:  # the acceleration bound conflicts with a safety limit: brake harder where needed
             self.braking_fallbacks += 1
-            x = self._solve_reduced(problem, bounds, soft_weight=self.config.braking_weight)
+            x = self._solve_reduced(problem, lb, ub, acceleration, soft_weight=self.config.braking_weight)
         if x is None:
             self.failures += 1
             x = np.zeros(len(self.free_dofs))
         step = np.zeros(self.model.nv)
         step[self.free_dofs] = x
-        velocity = x * self.collision_guard.step_fraction(self.configuration.q, step) / dt
-        self._velocity[self.free_dofs] = velocity
-        self.acceleration_limit.record(self._velocity)
+        fraction = self.collision_guard.step_fraction(self.configuration.data, step, self.self_collision.distances)
+        velocity = x * fraction / dt
+        self.joint_limits.record(velocity)
         return velocity
 
     def _solve_reduced(
-        self, problem: qpsolvers.Problem, bounds: mink.Constraint, soft_weight: float | None = None
+        self,
+        problem: qpsolvers.Problem,
+        lb: np.ndarray,
+        ub: np.ndarray,
+        acceleration: tuple[np.ndarray, np.ndarray],
+        soft_weight: float | None = None,
     ) -> np.ndarray | None:
-        """Solve `problem` with the acceleration `bounds` over the free DoF only; None if no solution.
+        """Solve `problem` over the free DoF only, within the bounds `lb`, `ub` and the `acceleration`
+        bounds (lower, upper); None if there is no solution.
 
-        With `soft_weight` W the bounds get slack variables s >= 0 costing (W / 2) ||s||^2: the
-        acceleration limit then gives way only as much as the safety limits demand, per DoF.
+        With `soft_weight` W the acceleration bounds get slack variables s >= 0 costing (W / 2) ||s||^2
+        (acc_lb - s <= x <= acc_ub + s): the acceleration limit then gives way only as much as the
+        safety limits demand, per DoF.
+
+        Rows that no x within the bounds can violate, max_{lb <= x <= ub} g^T x = sum_j max(g_j lb_j,
+        g_j ub_j) <= h, are left out: the feasible set is the same, the QP smaller.
         """
         free = self.free_dofs
         n = len(free)
-        G = problem.G[:, free]
-        active = np.any(G != 0.0, axis=1)
-        G, h = G[active], problem.h[active]
-        P, c = problem.P[np.ix_(free, free)], problem.q[free]
-        G_acc = bounds.G[:, free]
+        G, h = problem.G[:, free], problem.h
+        P, c = problem.P.take(self._free_block).reshape(n, n), problem.q[free]
+        acc_lb, acc_ub = acceleration
         if soft_weight is None:
-            G, h = np.vstack([G, G_acc]), np.hstack([h, bounds.h])
-        else:
-            eye, zeros = np.eye(n), np.zeros((len(G), n))
+            lb, ub = np.maximum(lb, acc_lb), np.minimum(ub, acc_ub)
+            if (lb > ub).any():
+                return None
+        binding = np.maximum(G * lb, G * ub).sum(axis=1) > h  # the bounds are finite (velocity limits)
+        G, h = G[binding], h[binding]
+        if soft_weight is not None:
+            eye = np.eye(n)
             P = np.block([[P, np.zeros((n, n))], [np.zeros((n, n)), soft_weight * eye]])
             c = np.concatenate([c, np.zeros(n)])
-            G = np.block([[G, zeros], [G_acc, -np.vstack([eye, eye])], [np.zeros((n, n)), -eye]])
-            h = np.concatenate([h, bounds.h, np.zeros(n)])
+            G = np.block([[G, np.zeros((len(G), n))], [eye, -eye], [-eye, -eye]])
+            h = np.concatenate([h, acc_ub, -acc_lb])
+            lb, ub = np.concatenate([lb, np.zeros(n)]), np.concatenate([ub, np.full(n, np.inf)])
         if self._sparse:
             P, G = sparse.csc_matrix(P), sparse.csc_matrix(G)
-        reduced = qpsolvers.Problem(P, c, G, h)
-        with warnings.catch_warnings():  # an infeasible attempt is expected (see the fallbacks) and handled
-            warnings.simplefilter("ignore")
+        reduced = qpsolvers.Problem(P, c, G, h, lb=lb, ub=ub)
+        with warnings.catch_warnings(action="ignore"):  # an infeasible attempt is expected and handled
             result = qpsolvers.solve_problem(reduced, solver=self.config.solver)
-        if not result.found or result.x is None or not np.all(np.isfinite(result.x)):
+        if not result.found or result.x is None or not np.isfinite(result.x).all():
             return None
         return result.x[:n]
