@@ -76,14 +76,57 @@ STATE_NAMES = (
 )
 
 
+TORSO_DELTA_NAMES = tuple(f"{n}_delta" for n in TORSO_DOFS)
+
 #: End-effector action (29): base velocity (3), torso deltas (4), left and right end-effector action
 #: (position + 6-D rotation, 9 each; a delta or an absolute pose depending on the representation),
 #: head targets (2), grippers (2).
 EE_ACTION_NAMES = (
     BASE_VELOCITY_NAMES
-    + tuple(f"{n}_delta" for n in TORSO_DOFS)
+    + TORSO_DELTA_NAMES
     + pose_names("ee_left")
     + pose_names("ee_right")
     + HEAD_DOFS
     + GRIPPER_DOFS
 )
+
+
+def block(names: tuple[str, ...], subset: tuple[str, ...]) -> slice:
+    """The slice of `names` that holds exactly `subset` (a contiguous run of `names`, in order)."""
+    for start in range(len(names) - len(subset) + 1):
+        if names[start : start + len(subset)] == subset:
+            return slice(start, start + len(subset))
+    raise ValueError(f"{subset} is not a contiguous run of {names}")
+
+
+#: Where each group of entries sits in the vectors above, computed from the names (groups: `base`,
+#: `torso`, `head`, `arm_<side>` joints, `ee_<side>` poses, `gripper`).
+DOF_SLICES = {
+    "base": block(DOF_NAMES, BASE_DOFS),
+    "torso": block(DOF_NAMES, TORSO_DOFS),
+    "head": block(DOF_NAMES, HEAD_DOFS),
+    **{f"arm_{arm}": block(DOF_NAMES, ARM_DOFS[arm]) for arm in ARMS},
+    "gripper": block(DOF_NAMES, GRIPPER_DOFS),
+}
+JOINT_ACTION_SLICES = {
+    "base": block(JOINT_ACTION_NAMES, BASE_VELOCITY_NAMES),
+    "torso": block(JOINT_ACTION_NAMES, TORSO_DOFS),
+    "head": block(JOINT_ACTION_NAMES, HEAD_DOFS),
+    **{f"arm_{arm}": block(JOINT_ACTION_NAMES, ARM_DOFS[arm]) for arm in ARMS},
+    "gripper": block(JOINT_ACTION_NAMES, GRIPPER_DOFS),
+}
+STATE_SLICES = {
+    "base": block(STATE_NAMES, BASE_VELOCITY_NAMES),
+    "torso": block(STATE_NAMES, TORSO_DOFS),
+    "head": block(STATE_NAMES, HEAD_DOFS),
+    **{f"ee_{arm}": block(STATE_NAMES, pose_names(f"ee_{arm}")) for arm in ARMS},
+    "gripper": block(STATE_NAMES, GRIPPER_DOFS),
+    **{f"arm_{arm}": block(STATE_NAMES, ARM_DOFS[arm]) for arm in ARMS},
+}
+EE_ACTION_SLICES = {
+    "base": block(EE_ACTION_NAMES, BASE_VELOCITY_NAMES),
+    "torso": block(EE_ACTION_NAMES, TORSO_DELTA_NAMES),
+    **{f"ee_{arm}": block(EE_ACTION_NAMES, pose_names(f"ee_{arm}")) for arm in ARMS},
+    "head": block(EE_ACTION_NAMES, HEAD_DOFS),
+    "gripper": block(EE_ACTION_NAMES, GRIPPER_DOFS),
+}

@@ -14,8 +14,6 @@ import numpy as np
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
 
-ARM_SLICES = {"left": slice(7, 16), "right": slice(16, 25)}
-
 
 def gripper_pose(position: np.ndarray, approach: np.ndarray, jaw: np.ndarray) -> np.ndarray:
     """Pose vector for an end effector at `position` approaching along `approach` with the jaws closing
@@ -43,8 +41,8 @@ class Skills:
         self.rng = rng
         self.noise = noise
         targets = env.robot.servo_targets(env.data)
-        self.grippers = targets[23:25].copy()
-        self.head = targets[7:9].copy()
+        self.grippers = targets[cv.DOF_SLICES["gripper"]].copy()
+        self.head = targets[cv.DOF_SLICES["head"]].copy()
         self.base_velocity = np.zeros(3)
 
     # ------------------------------------------------------------------------------------ primitives
@@ -60,12 +58,13 @@ class Skills:
         a = self.controller.hold_action(self.env.data)
         representation = self.controller.representation
         for arm, pose in (targets or {}).items():
-            a[ARM_SLICES[arm]] = pm.delta(self.controller.ee_targets[arm], pose, representation)
-        a[:3] = self.base_velocity
+            delta = pm.delta(self.controller.ee_targets[arm], pose, representation)
+            a[cv.EE_ACTION_SLICES[f"ee_{arm}"]] = delta
+        a[cv.EE_ACTION_SLICES["base"]] = self.base_velocity
         if torso_delta is not None:
-            a[3:7] = torso_delta
-        a[25:27] = self.head
-        a[27:29] = self.grippers
+            a[cv.EE_ACTION_SLICES["torso"]] = torso_delta
+        a[cv.EE_ACTION_SLICES["head"]] = self.head
+        a[cv.EE_ACTION_SLICES["gripper"]] = self.grippers
         return a
 
     def target(self, arm: str) -> np.ndarray:

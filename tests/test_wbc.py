@@ -15,7 +15,8 @@ from astribot_gym import pose_math as pm
 from astribot_gym.wbc import ComTippingLimit, WholeBodyIK, WholeBodyIKConfig
 from astribot_gym.wbc.whole_body_ik import IK_DOFS
 
-LEFT, RIGHT = slice(7, 16), slice(16, 25)
+A = cv.EE_ACTION_SLICES
+LEFT, RIGHT = A["ee_left"], A["ee_right"]
 
 
 def make(representation: str = "ee_delta_ego", **kwargs):
@@ -26,8 +27,7 @@ def make(representation: str = "ee_delta_ego", **kwargs):
 
 def measured_pose(u, arm: str) -> np.ndarray:
     """The measured end-effector pose vector (base frame) from the observation state."""
-    start = cv.STATE_NAMES.index(f"ee_{arm}_x")
-    return u.state_vector()[start : start + 9]
+    return u.state_vector()[cv.STATE_SLICES[f"ee_{arm}"]]
 
 
 @pytest.mark.parametrize("representation", cv.EE_REPRESENTATIONS)
@@ -63,7 +63,7 @@ def test_floor_target_half_a_metre_ahead_is_reached_by_bending_the_torso():
         env.step(action)
     position_error, rotation_error = pm.pose_error(measured_pose(u, "left"), target)
     assert position_error < 0.005 and rotation_error < np.radians(3.0)
-    torso = u.data.qpos[u.robot.qpos_adr[3:7]]
+    torso = u.data.qpos[u.robot.qpos_adr[cv.DOF_SLICES["torso"]]]
     assert torso[2] > 1.0  # the hip flexed
     assert c.ik.failures == 0
     env.close()
@@ -93,13 +93,13 @@ def test_torso_command_is_followed_while_hands_hold_in_the_base_frame():
     c = u.controller
     before = {arm: measured_pose(u, arm) for arm in cv.ARMS}
     action = c.hold_action(u.data)
-    action[3:7] = [0.025, -0.05, 0.025, 0.03]  # a squat (chest upright) and a waist turn
+    action[A["torso"]] = [0.025, -0.05, 0.025, 0.03]  # a squat (chest upright) and a waist turn
     for _ in range(10):
         env.step(action)
     hold = c.hold_action(u.data)
     for _ in range(20):
         env.step(hold)
-    torso = u.data.qpos[u.robot.qpos_adr[3:7]]
+    torso = u.data.qpos[u.robot.qpos_adr[cv.DOF_SLICES["torso"]]]
     np.testing.assert_allclose(torso, [0.25, -0.5, 0.25, 0.3], atol=0.01)
     for arm in cv.ARMS:
         assert pm.pose_error(measured_pose(u, arm), before[arm])[0] < 0.005
@@ -117,13 +117,13 @@ def test_ik_runs_at_100hz_inside_the_env():
 def _random_targets(c, data, rng: np.random.Generator) -> np.ndarray:
     """An ee_abs action with random (often unreachable) hand poses, torso, head, base and grippers."""
     a = c.hold_action(data)
-    a[:3] = rng.uniform(-0.3, 0.3, 3)
-    a[3:7] = rng.uniform(c.action_space.low[3:7], c.action_space.high[3:7])
+    a[A["base"]] = rng.uniform(-0.3, 0.3, 3)
+    a[A["torso"]] = rng.uniform(c.action_space.low[A["torso"]], c.action_space.high[A["torso"]])
     for block in (LEFT, RIGHT):
         position = rng.uniform([-0.2, -0.9, -0.2], [1.1, 0.9, 1.8])
         a[block] = pm.pose_to_vector(position, pin.exp3(rng.normal(size=3)))
-    a[25:27] = rng.uniform(c.action_space.low[25:27], c.action_space.high[25:27])
-    a[27:29] = rng.uniform(0, 1, 2)
+    a[A["head"]] = rng.uniform(c.action_space.low[A["head"]], c.action_space.high[A["head"]])
+    a[A["gripper"]] = rng.uniform(0, 1, 2)
     return a
 
 

@@ -27,8 +27,6 @@ EE_TARGET_LEASH = (0.3, 0.8)
 EE_ABS_LOW = np.array([-0.6, -1.2, -0.3])
 EE_ABS_HIGH = np.array([1.4, 1.2, 2.3])
 
-ARM_SLICES = {"left": slice(7, 16), "right": slice(16, 25)}
-
 
 class EEController:
     """The end-effector action mode (29-D, `conventions.EE_ACTION_NAMES`).
@@ -141,10 +139,11 @@ class EEController:
         """The action that keeps every target where it is (identity deltas, current head and grippers)."""
         a = np.zeros(len(cv.EE_ACTION_NAMES))
         for arm in cv.ARMS:
-            a[ARM_SLICES[arm]] = self.ee_targets[arm] if self.representation == "ee_abs" else pm.IDENTITY
+            pose = self.ee_targets[arm] if self.representation == "ee_abs" else pm.IDENTITY
+            a[cv.EE_ACTION_SLICES[f"ee_{arm}"]] = pose
         targets = self.robot.servo_targets(data)
-        a[25:27] = targets[7:9]
-        a[27:29] = targets[23:25]
+        a[cv.EE_ACTION_SLICES["head"]] = targets[cv.DOF_SLICES["head"]]
+        a[cv.EE_ACTION_SLICES["gripper"]] = targets[cv.DOF_SLICES["gripper"]]
         return a
 
     def step(
@@ -167,7 +166,8 @@ class EEController:
         goal = {}
         for arm in cv.ARMS:
             try:
-                target = pm.apply(self.ee_targets[arm], a[ARM_SLICES[arm]], self.representation)
+                arm_action = a[cv.EE_ACTION_SLICES[f"ee_{arm}"]]
+                target = pm.apply(self.ee_targets[arm], arm_action, self.representation)
             except ValueError as err:
                 raise ValueError(f"action for ee_{arm}: {err}") from None
             goal[arm] = pm.limit_distance(target, start[arm], *EE_TARGET_LEASH)

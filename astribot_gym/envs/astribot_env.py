@@ -193,13 +193,14 @@ class AstribotEnv(gym.Env):
     def state_vector(self) -> np.ndarray:
         """`agent_pos` (float64), laid out as `conventions.STATE_NAMES`."""
         d, robot, out = self.data, self.robot, self._state
-        q = d.qpos[robot.qpos_adr]
-        out[0:3] = robot.base_velocity(d)
-        out[3:9] = q[3:9]
-        p, r = robot.ee_poses_in_base(d)
-        out[9:27] = pose_to_vector(p, r).ravel()
-        out[27:29] = robot.gripper_closure(d)
-        out[29:43] = q[9:23]
+        q, at, dof = d.qpos[robot.qpos_adr], cv.STATE_SLICES, cv.DOF_SLICES
+        out[at["base"]] = robot.base_velocity(d)
+        out[at["torso"]] = q[dof["torso"]]
+        out[at["head"]] = q[dof["head"]]
+        out[at["ee_left"]], out[at["ee_right"]] = pose_to_vector(*robot.ee_poses_in_base(d))
+        out[at["gripper"]] = robot.gripper_closure(d)
+        out[at["arm_left"]] = q[dof["arm_left"]]
+        out[at["arm_right"]] = q[dof["arm_right"]]
         return out.copy()
 
     def _advance(self, physics_steps: int) -> None:

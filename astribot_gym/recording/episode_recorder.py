@@ -11,8 +11,6 @@ from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
 from astribot_gym.recording.schema import ACTION_COLUMNS
 
-ARM_SLICES = {"left": slice(7, 16), "right": slice(16, 25)}
-
 
 @dataclass
 class EpisodeRecord:
@@ -39,8 +37,9 @@ def actions_of_step(env, targets_before: dict[str, np.ndarray]) -> dict[str, np.
     for representation in cv.EE_REPRESENTATIONS:
         a = applied.copy()
         if representation != env.controller.representation:
-            for arm, block in ARM_SLICES.items():
-                a[block] = pm.delta(targets_before[arm], targets_after[arm], representation)
+            for arm in cv.ARMS:
+                delta = pm.delta(targets_before[arm], targets_after[arm], representation)
+                a[cv.EE_ACTION_SLICES[f"ee_{arm}"]] = delta
         out[ACTION_COLUMNS[representation]] = a.astype(np.float32)
     joint = np.concatenate([applied[:3], env.robot.servo_targets(env.data)[3:]])
     out[ACTION_COLUMNS["joint"]] = joint.astype(np.float32)
