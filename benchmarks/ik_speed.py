@@ -22,6 +22,7 @@ import pinocchio as pin
 import qpsolvers
 
 import astribot_gym  # noqa: F401
+from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
 from astribot_gym.wbc import WholeBodyIKConfig
 
@@ -30,12 +31,14 @@ GOAL_MEDIAN_MS = 1.0
 
 def random_action(controller, data, rng: np.random.Generator) -> np.ndarray:
     a = controller.hold_action(data)
-    a[:3] = rng.uniform(-0.3, 0.3, 3)
-    a[3:7] = rng.uniform(controller.action_space.low[3:7], controller.action_space.high[3:7])
-    for block in (slice(7, 16), slice(16, 25)):
+    low, high, at = controller.action_space.low, controller.action_space.high, cv.EE_ACTION_SLICES
+    a[at["base"]] = rng.uniform(-0.3, 0.3, 3)
+    a[at["torso"]] = rng.uniform(low[at["torso"]], high[at["torso"]])
+    for arm in cv.ARMS:
         position = rng.uniform([-0.2, -0.9, -0.2], [1.1, 0.9, 1.8])
-        a[block] = pm.pose_to_vector(position, pin.exp3(rng.normal(size=3)))
-    a[25:29] = rng.uniform(controller.action_space.low[25:29], controller.action_space.high[25:29])
+        a[at[f"ee_{arm}"]] = pm.pose_to_vector(position, pin.exp3(rng.normal(size=3)))
+    a[at["head"]] = rng.uniform(low[at["head"]], high[at["head"]])
+    a[at["gripper"]] = rng.uniform(low[at["gripper"]], high[at["gripper"]])
     return a
 
 
