@@ -20,7 +20,7 @@ from pathlib import Path
 from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
 from astribot_gym import conventions as cv
-from lerobot_policy_duocore.data import collect
+from lerobot_policy_duocore.sim import collect
 
 
 def folder_bytes(root: Path) -> int:

@@ -2,7 +2,7 @@
 
 Synchronous execution, naive asynchronous switching, asynchronous with ACT's temporal ensembling,
 LeRobot's async aggregate blend and RTG execute the same chunk stream at 250 Hz
-(`lerobot_policy_duocore.chunk_execution`). The stream is the documented synthetic policy
+(`lerobot_policy_duocore.execution.chunk_execution`). The stream is the documented synthetic policy
 (`chunk_sources.SyntheticChunkSource`: chunks of 32 at 20 Hz, per-chunk observation offsets,
 intra-chunk jitter, two abrupt scene switches, 0.10-0.18 s latency at an intended 10 Hz, i.e.
 ~7 Hz effective as in the paper) or, with --chunks, a recording of a trained policy's rollout
@@ -28,9 +28,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from lerobot_policy_duocore import chunk_execution as ce  # noqa: E402
-from lerobot_policy_duocore.action_stream import ActionStream, ActionStreamExecutor  # noqa: E402
-from lerobot_policy_duocore.chunk_sources import RecordedChunkSource, SyntheticChunkSource  # noqa: E402
+from lerobot_policy_duocore.execution import chunk_execution as ce  # noqa: E402
+from lerobot_policy_duocore.execution.action_stream import ActionStream, ActionStreamExecutor  # noqa: E402
+from lerobot_policy_duocore.execution.chunk_sources import (  # noqa: E402
+    RecordedChunkSource,
+    SyntheticChunkSource,
+)
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
 
 RATE = 250.0

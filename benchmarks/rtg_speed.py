@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lerobot_policy_duocore import chunk_execution as ce
-from lerobot_policy_duocore.chunk_sources import SyntheticChunkSource
+from lerobot_policy_duocore.execution import chunk_execution as ce
+from lerobot_policy_duocore.execution.chunk_sources import SyntheticChunkSource
 from lerobot_policy_duocore.rtg.blend_qp import BlendProblem, solve_fast, solve_sparse
 from lerobot_policy_duocore.rtg.config import RTGConfig
 from lerobot_policy_duocore.rtg.generator import RealTimeTrajectoryGenerator

@@ -67,7 +67,7 @@ os.environ["HF_HUB_OFFLINE"] = "1"  # nothing may download
 
 @pytest.fixture(scope="session")
 def tiny_dataset(tmp_path_factory) -> Path:
-    collect = require("lerobot_policy_duocore.data.collect")
+    collect = require("lerobot_policy_duocore.sim.collect")
 
     root = tmp_path_factory.mktemp("datasets") / "ThrowToy"
     collect.main(["--task", "ThrowToy", "--episodes", "2", "--resolution", str(TINY_RESOLUTION),

@@ -6,15 +6,18 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import require
 
-pytest.importorskip("lerobot")
+require("lerobot_policy_duocore")
+from astribot_gym import conventions as cv  # noqa: E402
 from astribot_gym import pose_math as pm  # noqa: E402
-from lerobot_policy_duocore.action_stream import ActionStream, RTGActionStream  # noqa: E402
-from lerobot_policy_duocore.chunk_execution import make_executor  # noqa: E402
-from lerobot_policy_duocore.rtg.action_space import ARMS, default_velocity_limits  # noqa: E402
+from lerobot_policy_duocore.execution.action_stream import ActionStream, RTGActionStream  # noqa: E402
+from lerobot_policy_duocore.execution.chunk_execution import make_executor  # noqa: E402
+from lerobot_policy_duocore.rtg.action_space import default_velocity_limits  # noqa: E402
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
 
 H, TICK = 0.05, 0.004
+LEFT, RIGHT = cv.EE_ACTION_SLICES["ee_left"], cv.EE_ACTION_SLICES["ee_right"]
 
 
 def pose(k: int) -> np.ndarray:
@@ -26,9 +29,9 @@ def pose(k: int) -> np.ndarray:
 def left_hand_chunk(first_step: int, representation: str) -> np.ndarray:
     """(32, 29) actions moving the left hand along `pose`, from step `first_step`."""
     chunk = np.zeros((32, 29))
-    chunk[:, ARMS["right"]] = pm.IDENTITY
+    chunk[:, RIGHT] = pm.IDENTITY
     poses = np.stack([pose(first_step + i) for i in range(33)])
-    chunk[:, ARMS["left"]] = pm.trajectory_to_actions(poses, representation)
+    chunk[:, LEFT] = pm.trajectory_to_actions(poses, representation)
     return chunk
 
 
@@ -40,19 +43,19 @@ def test_tick_actions_compose_into_the_blended_path(representation):
     for k, observed in enumerate([0.0, 0.4, 0.8]):
         while t < observed + 0.1:  # 0.1 s latency; the servo loop runs meanwhile
             if stream.started:
-                composed = pm.apply(composed, stream.action(t)[ARMS["left"]], representation)
+                composed = pm.apply(composed, stream.action(t)[LEFT], representation)
             t += TICK
         stream.add_chunk(left_hand_chunk(int(round(observed / H)), representation), observed, t)
     for _ in range(300):
-        composed = pm.apply(composed, stream.action(t)[ARMS["left"]], representation)
-        target = stream.target(t)[ARMS["left"]]
+        composed = pm.apply(composed, stream.action(t)[LEFT], representation)
+        target = stream.target(t)[LEFT]
         position, angle = pm.pose_error(composed, target)
         assert position < 1e-9 and angle < 1e-9
         t += TICK
     # ...and the blended path follows the chunks' path (step i, at observation + i H, reaches pose(i + 1))
     # once it has caught up with the first chunk's latency; deltas carry the catch-up error along.
     for when in (0.7, 1.2, 1.5):
-        position, angle = pm.pose_error(stream.target(when)[ARMS["left"]], pose(round(when / H) + 1))
+        position, angle = pm.pose_error(stream.target(when)[LEFT], pose(round(when / H) + 1))
         assert position < 0.01 and angle < 0.02
 
 

@@ -12,19 +12,22 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import require
 
-pytest.importorskip("lerobot")
+require("lerobot_policy_duocore")
+from astribot_gym import conventions as cv  # noqa: E402
 from astribot_gym import pose_math as pm  # noqa: E402
-from lerobot_policy_duocore import async_runner  # noqa: E402
-from lerobot_policy_duocore.async_runner import AsyncRunner, make_runner_env  # noqa: E402
-from lerobot_policy_duocore.chunk_sources import RecordedChunkSource  # noqa: E402
-from lerobot_policy_duocore.action_stream import ActionStream, RTGActionStream  # noqa: E402
-from lerobot_policy_duocore.chunk_execution import make_executor  # noqa: E402
+from lerobot_policy_duocore.execution.action_stream import ActionStream, RTGActionStream  # noqa: E402
+from lerobot_policy_duocore.execution.chunk_execution import make_executor  # noqa: E402
+from lerobot_policy_duocore.execution.chunk_sources import RecordedChunkSource  # noqa: E402
 from lerobot_policy_duocore.rtg.action_space import default_velocity_limits  # noqa: E402
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
+from lerobot_policy_duocore.sim import async_runner  # noqa: E402
+from lerobot_policy_duocore.sim.async_runner import AsyncRunner, make_runner_env  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 STEP = 0.004  # m per 50 ms step along the left hand's own z axis (forward)
+LEFT, RIGHT = cv.EE_ACTION_SLICES["ee_left"], cv.EE_ACTION_SLICES["ee_right"]
 
 
 class ForwardPolicy:
@@ -43,8 +46,8 @@ class ForwardPolicy:
         time.sleep(self.sleep)
         self.calls += 1
         chunk = np.zeros((32, 29))
-        chunk[:, 7:16] = chunk[:, 16:25] = pm.IDENTITY
-        chunk[:, 9] = STEP
+        chunk[:, LEFT] = chunk[:, RIGHT] = pm.IDENTITY
+        chunk[:, LEFT.start + 2] = STEP  # the position's z
         return chunk
 
 

@@ -10,12 +10,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import require
 
-pytest.importorskip("lerobot")
+require("lerobot_policy_duocore")
 from lerobot.async_inference.configs import AGGREGATE_FUNCTIONS  # noqa: E402
 
-from lerobot_policy_duocore import chunk_execution as ce  # noqa: E402
-from lerobot_policy_duocore.chunk_sources import RecordedChunkSource, SyntheticChunkSource  # noqa: E402
+from lerobot_policy_duocore.execution import chunk_execution as ce  # noqa: E402
+from lerobot_policy_duocore.execution.chunk_sources import (  # noqa: E402
+    RecordedChunkSource,
+    SyntheticChunkSource,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 DT = 1 / 250

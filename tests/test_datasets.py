@@ -12,18 +12,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import TINY_REPO as REPO
+from conftest import require
 
-pytest.importorskip("lerobot")
+require("lerobot_policy_duocore")
 from lerobot.datasets.lerobot_dataset import LeRobotDataset  # noqa: E402
 
 from astribot_gym import conventions as cv  # noqa: E402
-from astribot_gym.recording import ACTION_COLUMNS, dataset_features  # noqa: E402
+from astribot_gym.recording import ACTION_COLUMNS, dataset_features, record_episode  # noqa: E402
 from astribot_gym.tasks import get_task  # noqa: E402
-from astribot_gym.recording import record_episode  # noqa: E402
-from lerobot_policy_duocore.data import collect, replay, write_journal  # noqa: E402
+from lerobot_policy_duocore.data import write_journal  # noqa: E402
 from lerobot_policy_duocore.data.episode_writer import EpisodeWriter  # noqa: E402
-
-from conftest import TINY_REPO as REPO  # noqa: E402
+from lerobot_policy_duocore.sim import collect, replay  # noqa: E402
 
 
 def test_dataset_loads_offline_with_the_schema(tiny_dataset):

@@ -10,22 +10,23 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from conftest import TINY_REPO, require
 
-pytest.importorskip("lerobot")
+require("lerobot_policy_duocore")
 from lerobot.configs import FeatureType, PolicyFeature  # noqa: E402
 from lerobot.datasets.factory import resolve_delta_timestamps  # noqa: E402
 from lerobot.datasets.lerobot_dataset import LeRobotDataset, LeRobotDatasetMetadata  # noqa: E402
-from lerobot.policies.factory import get_policy_class, make_policy, make_pre_post_processors  # noqa: E402
+from lerobot.policies.factory import make_policy, make_pre_post_processors  # noqa: E402
 from lerobot.processor import TransitionKey, create_transition  # noqa: E402
 
 from astribot_gym import conventions as cv  # noqa: E402
-from conftest import TINY_REPO  # noqa: E402
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig  # noqa: E402
 from lerobot_policy_duocore.modeling_duocore import DuoCorePolicy  # noqa: E402
-from lerobot_policy_duocore.processor_rtg import RTGProcessorStep  # noqa: E402
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
+from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep  # noqa: E402
 
 BIN = Path(sys.executable).parent
+TORSO = cv.EE_ACTION_SLICES["torso"]
 #: A small model on 32x32 views: the same architecture, fast enough for CPU tests.
 SMALL = dict(
     preset="cpu",
@@ -116,13 +117,28 @@ def test_config_rejects_bad_values():
         config.validate_features()
 
 
-def test_policy_is_found_by_lerobot_and_its_code_needs_no_mujoco():
-    assert get_policy_class("duocore") is DuoCorePolicy
-    code = (
-        "import sys, lerobot_policy_duocore.modeling_duocore, lerobot_policy_duocore.processor_duocore; "
-        "bad = [m for m in sys.modules if m.split('.')[0] == 'mujoco']; assert not bad, bad"
-    )
-    subprocess.run([sys.executable, "-c", code], check=True)
+def test_every_module_outside_sim_imports_without_mujoco():
+    """Policy, RTG, execution and data code must serve a real robot: importing any module of the
+    plugin outside `sim/` loads neither MuJoCo nor the suite's envs (checked after each import, in a
+    fresh interpreter, so the first module that pulls them in is named)."""
+    code = """
+import importlib, importlib.util, json, sys
+from pathlib import Path
+root = Path(importlib.util.find_spec("lerobot_policy_duocore").origin).parent
+parts = [f.relative_to(root).with_suffix("").parts for f in sorted(root.rglob("*.py"))]
+names = [".".join(("lerobot_policy_duocore", *p)).removesuffix(".__init__") for p in parts if p[0] != "sim"]
+first = None
+for name in names:
+    importlib.import_module(name)
+    if first is None and any(m in sys.modules for m in ("mujoco", "astribot_gym.envs")):
+        first = name
+print(json.dumps({"modules": names, "first_to_load_mujoco": first}))
+"""
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout
+    report = json.loads(out.splitlines()[-1])
+    assert report["first_to_load_mujoco"] is None
+    expected = {"modeling_duocore", "rtg.processor_rtg", "execution.chunk_policy", "data.episode_writer"}
+    assert {f"lerobot_policy_duocore.{m}" for m in expected} <= set(report["modules"])
 
 
 def test_select_action_and_chunk_contract(tiny_dataset):
@@ -217,12 +233,12 @@ def test_select_action_executes_chunks_through_rtg_within_its_limits(tiny_datase
     """The policy's action queue issues RTG's targets: consecutive torso targets (summed deltas) never
     move faster than the limits, even when each new chunk disagrees with the last."""
     limits = [5.0] * 29
-    limits[3:7] = [0.2] * 4  # torso: 0.2 rad/s
+    limits[TORSO] = [0.2] * 4  # torso: 0.2 rad/s
     policy, pre, post, dataset = from_dataset(tiny_dataset, n_action_steps=4, rtg_velocity_limits=limits)
     policy.eval()
     batch = pre(first_batch(dataset, batch_size=1))
     actions = torch.stack([post(policy.select_action(batch)) for _ in range(40)])[:, 0]
-    torso_speed = actions[:, 3:7].abs() * 20  # deltas per 50 ms step -> rad/s
+    torso_speed = actions[:, TORSO].abs() * 20  # deltas per 50 ms step -> rad/s
     assert torch.isfinite(actions).all() and torso_speed.max() <= 0.2 * (1 + 1e-4)
     policy.reset()
     assert policy._streams == []

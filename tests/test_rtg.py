@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import require
 
-pytest.importorskip("lerobot")
+require("lerobot_policy_duocore")
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
@@ -193,7 +194,7 @@ def test_blending_space_round_trip(representation):
     space = ActionSpace(representation)
     chunk = rng.normal(size=(10, space.dim)) * 0.05
     if space.ee:
-        for arm in (slice(7, 16), slice(16, 25)):
+        for arm in (cv.EE_ACTION_SLICES["ee_left"], cv.EE_ACTION_SLICES["ee_right"]):
             for i in range(len(chunk)):
                 p, r = rng.normal(size=3) * 0.02, pin.exp3(rng.normal(size=3) * 0.05)
                 if representation == "ee_abs":

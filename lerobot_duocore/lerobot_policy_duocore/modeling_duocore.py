@@ -18,8 +18,8 @@ from torch import Tensor, nn
 from lerobot_policy_duocore.action_targets import ActionTargets
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
+from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
-from lerobot_policy_duocore.action_stream import RTGActionStream
 
 #: Action statistics the policy keeps for RTG (which blends in physical units).
 _STAT_KEYS = ("min", "max", "mean", "std")

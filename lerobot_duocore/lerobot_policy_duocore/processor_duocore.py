@@ -11,7 +11,7 @@ from lerobot.processor.factory import make_default_policy_processor_steps, make_
 from lerobot.utils.constants import ACTION
 
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
-from lerobot_policy_duocore.processor_rtg import RTGProcessorStep
+from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep
 
 
 def make_duocore_pre_post_processors(

@@ -1,5 +1,4 @@
-"""Demonstrations as LeRobotDatasets: the crash-safe writer, `astribot-collect` and `astribot-replay`.
+"""Demonstrations as LeRobotDatasets: the crash-safe episode writer and its write journal.
 
-These tools drive the MuJoCo suite (astribot_gym); the policy and RTG modules of this package never
-import them.
+MuJoCo-free; `lerobot_policy_duocore.sim.collect` records episodes in the sim and writes them here.
 """

@@ -26,8 +26,9 @@ import numpy as np
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
 
-ARMS = {"left": slice(7, 16), "right": slice(16, 25)}
-TORSO = slice(3, 7)
+#: The blocks of an EE action that RTG composes: each arm's pose, and the torso.
+ARMS = tuple(cv.EE_ACTION_SLICES[f"ee_{arm}"] for arm in cv.ARMS)
+TORSO = cv.EE_ACTION_SLICES["torso"]
 
 #: Default velocity limits of the blending space (units per second). Base commands: the base's
 #: accelerations; torso, head, arm joints, grippers: the S1's joint velocity limits; end-effector
@@ -62,7 +63,7 @@ class ActionSpace:
         """The issued target assumed before the first chunk (zero torso offset, identity poses)."""
         start = np.zeros(self.dim)
         if self.arm_deltas:
-            for arm in ARMS.values():
+            for arm in ARMS:
                 start[arm] = pm.IDENTITY
         return start
 
@@ -73,7 +74,7 @@ class ActionSpace:
         if self.ee:
             out[:, TORSO] = start[TORSO] + np.cumsum(out[:, TORSO], axis=0)
         if self.arm_deltas:
-            for arm in ARMS.values():
+            for arm in ARMS:
                 out[:, arm] = pm.compose_chunk(start[arm], out[:, arm], self.representation)
         return out
 
@@ -84,7 +85,7 @@ class ActionSpace:
         if self.ee:
             out[TORSO] = start[TORSO]
         if self.arm_deltas:
-            for arm in ARMS.values():
+            for arm in ARMS:
                 out[arm] = start[arm]
         return out
 
@@ -93,6 +94,6 @@ class ActionSpace:
         action = np.array(target, dtype=np.float64)
         if self.ee:
             action[TORSO] = target[TORSO] - previous[TORSO]
-            for arm in ARMS.values():
+            for arm in ARMS:
                 action[arm] = pm.delta(previous[arm], target[arm], self.representation)
         return action

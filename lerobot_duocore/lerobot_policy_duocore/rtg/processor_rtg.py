@@ -10,7 +10,7 @@ import torch
 from lerobot.configs import PipelineFeatureType, PolicyFeature
 from lerobot.processor import EnvTransition, ProcessorStep, ProcessorStepRegistry, TransitionKey
 
-from lerobot_policy_duocore.action_stream import RTGActionStream
+from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.rtg.config import RTGConfig
 
 #: Complementary-data keys the step reads: the chunk's observation time and the arrival time (s).

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from lerobot_policy_duocore.chunk_execution import ChunkExecutor, RTGExecutor
+from lerobot_policy_duocore.execution.chunk_execution import ChunkExecutor, RTGExecutor
 from lerobot_policy_duocore.rtg.action_space import ActionSpace, default_velocity_limits
 from lerobot_policy_duocore.rtg.config import RTGConfig
 from lerobot_policy_duocore.rtg.generator import RealTimeTrajectoryGenerator

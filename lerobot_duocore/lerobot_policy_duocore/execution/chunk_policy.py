@@ -16,9 +16,9 @@ from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 from lerobot.processor import PolicyProcessorPipeline
 from lerobot.utils.constants import OBS_IMAGES
 
-from lerobot_policy_duocore.processor_rtg import RTGProcessorStep
-from lerobot_policy_duocore.action_stream import RTGActionStream
+from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.rtg.config import RTGConfig
+from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep
 
 
 class ChunkPolicy(Protocol):

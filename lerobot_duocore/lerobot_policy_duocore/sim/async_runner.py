@@ -14,8 +14,9 @@ that takes longer. Meanwhile the servo loop keeps executing the RTG trajectory, 
         [--latency 0.12] [--executor rtg] [--record-chunks stream.npz] [--output results.json]
 
 `--executor` swaps RTG for a baseline (synchronous, naive, ensemble, aggregate; see
-`chunk_execution`) on the same loop. `--record-chunks` saves the first episode's chunk stream (the
-policy's actions with their observation and arrival times) for `benchmarks/rtg_compare.py --chunks`.
+`execution.chunk_execution`) on the same loop. `--record-chunks` saves the first episode's chunk
+stream (the policy's actions with their observation and arrival times) for
+`benchmarks/rtg_compare.py --chunks`.
 """
 
 from __future__ import annotations
@@ -36,10 +37,10 @@ import astribot_gym  # noqa: F401  (registers Astribot/* ids)
 from astribot_gym import conventions as cv
 from astribot_gym.tasks import TASKS
 from astribot_gym.wbc import WholeBodyIKConfig
-from lerobot_policy_duocore.action_stream import ActionStream
-from lerobot_policy_duocore.chunk_execution import EXECUTOR_KINDS, RTGExecutor, make_executor
-from lerobot_policy_duocore.chunk_policy import ChunkPolicy, LeRobotChunkPolicy
-from lerobot_policy_duocore.chunk_sources import RecordedChunkSource
+from lerobot_policy_duocore.execution.action_stream import ActionStream
+from lerobot_policy_duocore.execution.chunk_execution import EXECUTOR_KINDS, RTGExecutor, make_executor
+from lerobot_policy_duocore.execution.chunk_policy import ChunkPolicy, LeRobotChunkPolicy
+from lerobot_policy_duocore.execution.chunk_sources import RecordedChunkSource
 from lerobot_policy_duocore.rtg.action_space import default_velocity_limits
 
 TICK_STEPS = cv.PHYSICS_STEPS_PER_SERVO
@@ -94,8 +95,8 @@ class AsyncRunner:
         env: the env, built for servo ticks (`make_runner_env`).
         policy: observation -> (T, A) chunk (`ChunkPolicy`).
         stream: executes the chunks (of the policy's representation): `RTGActionStream`, or an
-            `ActionStream` over a baseline executor (`chunk_execution.make_executor`); a synchronous
-            executor is only observed once its chunk is done.
+            `ActionStream` over a baseline executor (`execution.chunk_execution.make_executor`); a
+            synchronous executor is only observed once its chunk is done.
         latency: injected inference latency (s) instead of the measured one.
         inference_hz: the most observations per second (the paper's 20 Hz); inference is sequential,
             so a slower policy is observed as soon as its last chunk is in.

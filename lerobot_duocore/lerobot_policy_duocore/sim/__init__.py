@@ -1,0 +1,6 @@
+"""What drives the MuJoCo suite (astribot_gym): `--env.type=astribot` (`astribot_env_config`), the
+async deployment loop (`astribot-async-run`), `astribot-collect` and `astribot-replay`.
+
+The package's other modules never import these (except the env config, registered with LeRobot; it
+builds envs only when asked).
+"""
