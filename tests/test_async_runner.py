@@ -1,6 +1,6 @@
 """The async runner: chunks arrive after the policy's latency in sim time, RTG's 250 Hz ticks execute
-them (their deltas add up to the chunk's), a trained checkpoint runs end to end through the CLI, and
-its recorded chunk stream feeds the RTG comparison."""
+them (their deltas add up to the chunk's), injected-latency runs repeat bit for bit, a trained
+checkpoint runs end to end through the CLI, and its recorded chunk stream feeds the RTG comparison."""
 
 from __future__ import annotations
 
@@ -38,7 +38,7 @@ class ForwardPolicy:
     def __init__(self, sleep: float = 0.0):
         self.sleep, self.calls = sleep, 0
 
-    def reset(self) -> None:
+    def reset(self, seed: int | None = None) -> None:
         self.calls = 0
 
     def __call__(self, observation: dict) -> np.ndarray:
@@ -51,11 +51,59 @@ class ForwardPolicy:
         return chunk
 
 
+class WanderingPolicy(ForwardPolicy):
+    """ForwardPolicy plus seeded noise on the hands' motion, fed back on the measured state: any
+    difference in what RTG executes changes every later chunk."""
+
+    def reset(self, seed: int | None = None) -> None:
+        super().reset(seed)
+        self.rng = np.random.default_rng(seed)
+
+    def __call__(self, observation: dict) -> np.ndarray:
+        chunk = super().__call__(observation)
+        state = observation["agent_pos"]
+        for arm in cv.ARMS:
+            drift = self.rng.normal(0.0, 0.002, 3) - 0.01 * state[cv.STATE_SLICES[f"ee_{arm}"]][:3]
+            block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+            chunk[:, block.start : block.start + 3] += drift
+        return chunk
+
+
+class TickLog:
+    """The runner's env, logging each servo tick's action and the physics state after it."""
+
+    def __init__(self, env):
+        self.env, self.ticks = env, []
+
+    def __getattr__(self, name: str):
+        return getattr(self.env, name)
+
+    def actuate(self, action: np.ndarray, physics_steps: int) -> np.ndarray:
+        applied = self.env.actuate(action, physics_steps)
+        self.ticks.append(np.concatenate([action, self.env.data.qpos, self.env.data.qvel]))
+        return applied
+
+
 @pytest.fixture(scope="module")
 def env():
     env = make_runner_env("ThrowToy", "ee_delta_ego", ("head",), 32)
     yield env
     env.close()
+
+
+def test_injected_latency_runs_repeat_bit_for_bit(env):
+    """RTG's takeover depends on its processing time t2: with an injected latency the runner injects
+    t2 too, so no wall-clock time enters and the same seeds give the same trajectory, bit for bit."""
+    runs = []
+    for _ in range(2):
+        log = TickLog(env)
+        stream = RTGActionStream(RTGConfig(), "ee_delta_ego")
+        runner = AsyncRunner(log, WanderingPolicy(), stream, latency=0.08)
+        result = runner.run_episode(seed=3, max_seconds=1.0)
+        assert result.chunks >= 8 and stream.rtg.fixed_processing_time == RTGConfig().processing_time
+        runs.append(np.stack(log.ticks))
+    assert runs[0].shape == (250, 29 + env.model.nq + env.model.nv)
+    assert np.array_equal(runs[0], runs[1])
 
 
 def test_injected_latency_and_the_tick_deltas_add_up(env):
@@ -112,6 +160,11 @@ def test_checkpoint_runs_through_the_cli_and_its_stream_feeds_rtg_compare(tiny_d
     episode = json.loads(out.read_text())["episodes"][0]
     assert episode["chunks"] >= 8 and episode["latency_max"] == pytest.approx(0.1, abs=1e-9)
     recorded = RecordedChunkSource.load(stream)
+    again = tmp_path / "again.npz"  # the same seed and latency: the same rollout, bit for bit
+    async_runner.main(["--policy", str(checkpoint), "--task", "ThrowToy", "--max-seconds", "1.0",
+                       "--latency", "0.1", "--record-chunks", str(again)])
+    with np.load(stream) as first, np.load(again) as second:
+        assert all(np.array_equal(first[k], second[k]) for k in first.files)
     assert recorded.chunks.shape[1:] == (32, 29) and np.all(np.isfinite(recorded.chunks))
     cmd = [sys.executable, str(ROOT / "benchmarks" / "rtg_compare.py"), "--chunks", str(stream), "--dim", "9",
            "--output-dir", str(tmp_path)]

@@ -90,6 +90,20 @@ def test_an_update_never_changes_the_past_or_the_current_span(seed, latency):
     assert report.takeover >= now - H - 1e-9
 
 
+@pytest.mark.parametrize("fixed", [None, 0.001])
+def test_a_fixed_processing_time_makes_updates_independent_of_the_measured_one(monkeypatch, fixed):
+    """t2 moves the takeover and the blend weights: measured, it makes two identical streams differ
+    when one machine is slower; fixed (a simulated clock), they agree bit for bit."""
+    paths = []
+    for update_seconds in (0.001, 0.003):  # what an update measures on a fast and on a loaded machine
+        clock = iter(np.arange(10_000) * update_seconds)  # read twice per update
+        monkeypatch.setattr(generator_module.time, "perf_counter", lambda: float(next(clock)))
+        rtg = RealTimeTrajectoryGenerator(RTGConfig(), np.full(3, 1.0))
+        rtg.fixed_processing_time = fixed
+        paths.append(run_stream(rtg, chunk_stream(7, 3, 8, 0.3, (0.05, 0.15))))
+    assert np.array_equal(paths[0], paths[1]) == (fixed is not None)
+
+
 def test_latency_longer_than_the_chunk_drops_it_and_keeps_the_trajectory():
     rtg = RealTimeTrajectoryGenerator(RTGConfig(), np.full(2, 1.0))
     rtg.reset(np.zeros(2), time=0.0)

@@ -194,10 +194,7 @@ class DuoCorePolicy(PreTrainedPolicy):
     def _select_with_rtg(self, batch: dict[str, Tensor], noise: Tensor | None) -> Tensor:
         batch_size = batch[OBS_STATE].shape[0]
         if len(self._streams) != batch_size:
-            self._streams = [
-                RTGActionStream(self.config.rtg, self.config.action_representation, self.config.rtg_velocity_limits)
-                for _ in range(batch_size)
-            ]
+            self._streams = [self._rtg_stream() for _ in range(batch_size)]
             self._step = 0
         t = self._step / self.config.rtg.fps
         if self._step % self.config.n_action_steps == 0:
@@ -207,6 +204,14 @@ class DuoCorePolicy(PreTrainedPolicy):
         self._step += 1
         actions = torch.as_tensor(np.stack([s.action(t) for s in self._streams]), dtype=torch.float32)
         return self._scale_actions(actions.to(batch[OBS_STATE].device), inverse=False)
+
+    def _rtg_stream(self) -> RTGActionStream:
+        """An RTG stream on the control clock, where no time passes while RTG computes: it plans with
+        the configured t2 (`rtg.processing_time`), not the measured one, so rollouts repeat exactly."""
+        config = self.config
+        stream = RTGActionStream(config.rtg, config.action_representation, config.rtg_velocity_limits)
+        stream.rtg.fixed_processing_time = config.rtg.processing_time
+        return stream
 
     def _scale_actions(self, actions: Tensor, inverse: bool) -> Tensor:
         """Unnormalize (inverse) or normalize actions with the action column's stats, as the processors do."""

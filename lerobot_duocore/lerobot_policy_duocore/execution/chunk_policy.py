@@ -22,11 +22,12 @@ from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep
 
 
 class ChunkPolicy(Protocol):
-    """observation (the env's dict: `pixels`, `agent_pos`) -> (T, A) actions of `representation`."""
+    """observation (the env's dict: `pixels`, `agent_pos`) -> (T, A) actions of `representation`;
+    `reset(seed)` starts an episode (a seed makes the policy's sampling repeat)."""
 
     representation: str
 
-    def reset(self) -> None: ...
+    def reset(self, seed: int | None = None) -> None: ...
     def __call__(self, observation: dict[str, Any]) -> np.ndarray: ...
 
 
@@ -73,8 +74,11 @@ class LeRobotChunkPolicy:
         )
         return cls(policy.to(device), pre, post, task)
 
-    def reset(self) -> None:
+    def reset(self, seed: int | None = None) -> None:
+        """Reset the policy; `seed` seeds torch's RNG (the sampling noise), as `lerobot-eval` does."""
         self.policy.reset()
+        if seed is not None:
+            torch.manual_seed(seed)
 
     @torch.no_grad()
     def __call__(self, observation: dict[str, Any]) -> np.ndarray:

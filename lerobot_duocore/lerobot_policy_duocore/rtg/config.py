@@ -25,7 +25,8 @@ class RTGConfig:
         velocity_scale: fraction of each dimension's velocity limit the trajectory may use.
         solver: "fast" (per-dimension QPs in velocity variables, box constraints only) or any
             qpsolvers backend ("clarabel", "osqp", ...) for the generic sparse formulation.
-        processing_time: initial estimate (s) of t2, RTG's own time per update; measured afterwards.
+        processing_time: initial estimate (s) of t2, RTG's own time per update; measured afterwards
+            (or t2 itself on a simulated clock: `RealTimeTrajectoryGenerator.fixed_processing_time`).
     """
 
     fps: float = 20.0

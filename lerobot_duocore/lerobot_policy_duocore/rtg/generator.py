@@ -24,9 +24,10 @@ class RTGUpdate:
     """What one `update` did.
 
     delay: t1, time from the chunk's observation to its arrival (s, measured); processing: t2 (s,
-    measured); takeover: when the new trajectory starts to differ from the old one; discarded: chunk
-    steps already in the past at takeover; dropped: the whole chunk was outdated (latency longer than
-    the chunk) and the executing trajectory was kept; fallback: None, or which fallback was used.
+    measured wall time); takeover: when the new trajectory starts to differ from the old one;
+    discarded: chunk steps already in the past at takeover; dropped: the whole chunk was outdated
+    (latency longer than the chunk) and the executing trajectory was kept; fallback: None, or which
+    fallback was used.
     """
 
     delay: float
@@ -51,14 +52,15 @@ class RealTimeTrajectoryGenerator:
     The executing trajectory A_old is a `ControlPointTrajectory` on a grid of step h = 1 / fps. A chunk
     A_new[0 : T] stamped with its observation time t = 0 arrives when it arrives; the delay t1 is
     measured (arrival minus stamp, never assumed), t2 is RTG's own time, estimated from its last
-    updates. Then: (1) chunk steps before the takeover t_s = now + t2 are discarded; (2) A_old keeps
-    executing until t_s (exactly: the control points shaping the span of t_s stay, so the curves
-    agree up to the next grid point); (3) from there the free control points solve the blending QP
-    (`blend_qp`): S1 smoothing, S2 deviation from A_old weighted W1(t) = exp(-(t - t_s) / decay) up
-    to t_f = t_s + blend_horizon, S3 deviation from A_new weighted W2 = 1 - W1, C1 per-dimension
-    velocity limits. The first chunk after `reset` uses S1 + S3 (weight 1) + C1 from the reset pose.
-    The result is a C2 cubic B-spline whose velocity never exceeds the limits, at any time (see
-    `ControlPointTrajectory`); sample it at any rate (250 Hz for the servos).
+    updates (or fixed, `fixed_processing_time`). Then: (1) chunk steps before the takeover
+    t_s = now + t2 are discarded; (2) A_old keeps executing until t_s (exactly: the control points
+    shaping the span of t_s stay, so the curves agree up to the next grid point); (3) from there the
+    free control points solve the blending QP (`blend_qp`): S1 smoothing, S2 deviation from A_old
+    weighted W1(t) = exp(-(t - t_s) / decay) up to t_f = t_s + blend_horizon, S3 deviation from A_new
+    weighted W2 = 1 - W1, C1 per-dimension velocity limits. The first chunk after `reset` uses
+    S1 + S3 (weight 1) + C1 from the reset pose. The result is a C2 cubic B-spline whose velocity
+    never exceeds the limits, at any time (see `ControlPointTrajectory`); sample it at any rate
+    (250 Hz for the servos).
 
     Fallbacks (no NaN ever leaves): the fast path's active-set failure -> the sparse formulation with
     clarabel -> keep the executing trajectory (it holds at its end) and report it. A chunk that is
@@ -68,6 +70,11 @@ class RealTimeTrajectoryGenerator:
         config: `RTGConfig`.
         velocity_limits: (D,) per-dimension limits (units per second; inf for none).
         clock: time source for `update` without `now` (default `time.monotonic`).
+
+    Attributes:
+        fixed_processing_time: the t2 every takeover is planned with (s); None (default): the running
+            mean of the measured update times, from `config.processing_time` on. Callers on a simulated
+            clock fix it, so that a run does not depend on the machine's load and repeats bit for bit.
     """
 
     def __init__(self, config: RTGConfig, velocity_limits: Sequence[float], clock=time.monotonic):
@@ -83,6 +90,7 @@ class RealTimeTrajectoryGenerator:
         self._has_chunk = False
         self._end = 0  # last control point index of the executing chunk
         self._processing = config.processing_time
+        self.fixed_processing_time: float | None = None
         #: Reports of the updates since `reset`.
         self.updates: list[RTGUpdate] = []
 
@@ -108,7 +116,8 @@ class RealTimeTrajectoryGenerator:
         start = time.perf_counter()
         now = self.clock() if now is None else float(now)
         traj, h = self.trajectory, self.step
-        takeover = now + self._processing
+        processing = self._processing if self.fixed_processing_time is None else self.fixed_processing_time
+        takeover = now + processing
         fixed = traj.span(takeover) + _FIXED_AHEAD  # last control point kept
         first_free, last = fixed + 1, traj.span(observation_time + (len(chunk) - 1) * h)
         delay = now - observation_time

@@ -6,9 +6,11 @@ Clock: simulated time. A chunk observed at t arrives at t + latency, where laten
 inference's measured wall time (default) or an injected constant (`--latency`). When the sim runs
 faster than real time it is paced to the inference's wall clock meanwhile, so the policy's latency
 is the same in sim time as in wall time; with an injected latency the sim waits for an inference
-that takes longer. Meanwhile the servo loop keeps executing the RTG trajectory, as on the robot. Per 250 Hz tick
-(two physics steps) the env executes the action between consecutive RTG targets
-(`AstribotEnv.actuate`); the task is judged every 50 ms (`AstribotEnv.evaluate`).
+that takes longer, and RTG plans with its configured processing time t2 instead of the measured
+one: no wall-clock time enters, so runs with the same seeds repeat bit for bit. Meanwhile the servo
+loop keeps executing the RTG trajectory, as on the robot. Per 250 Hz tick (two physics steps) the env
+executes the action between consecutive RTG targets (`AstribotEnv.actuate`); the task is judged
+every 50 ms (`AstribotEnv.evaluate`).
 
     astribot-async-run --policy outputs/train/.../pretrained_model --task ThrowToy --episodes 5
         [--latency 0.12] [--executor rtg] [--record-chunks stream.npz] [--output results.json]
@@ -97,7 +99,8 @@ class AsyncRunner:
         stream: executes the chunks (of the policy's representation): `RTGActionStream`, or an
             `ActionStream` over a baseline executor (`execution.chunk_execution.make_executor`); a
             synchronous executor is only observed once its chunk is done.
-        latency: injected inference latency (s) instead of the measured one.
+        latency: injected inference latency (s) instead of the measured one; RTG's processing time t2
+            is then injected too (`RTGConfig.processing_time`).
         inference_hz: the most observations per second (the paper's 20 Hz); inference is sequential,
             so a slower policy is observed as soon as its last chunk is in.
     """
@@ -121,14 +124,18 @@ class AsyncRunner:
         return chunk, time.perf_counter() - start if self.latency is None else self.latency
 
     def run_episode(self, seed: int, max_seconds: float | None = None, record: bool = False) -> EpisodeResult:
-        """One episode until the task ends (success, failure, its time limit) or `max_seconds`."""
+        """One episode until the task ends (success, failure, its time limit) or `max_seconds`; `seed`
+        seeds the env and the policy."""
         env, stream = self.env, self.stream
         wall = time.perf_counter()
         env.reset(seed=seed)
-        self.policy.reset()
+        self.policy.reset(seed)
         stream.reset()
         hold = env.hold_action()
         executor = stream.executor
+        rtg = executor.rtg if isinstance(executor, RTGExecutor) else None
+        if rtg is not None:
+            rtg.fixed_processing_time = None if self.latency is None else rtg.config.processing_time
         chunks, observed_at, arrived_at, latencies = [], [], [], []
         pending: _Inference | None = None
         last_request, t, physics, judged, observations, paused = -math.inf, 0.0, 0, 0, 0, 0
@@ -170,7 +177,6 @@ class AsyncRunner:
                     done = terminated or truncated
             if pending is not None:
                 pending.future.result()  # let the last inference finish before the thread goes
-        rtg = executor.rtg if isinstance(executor, RTGExecutor) else None
         updates = rtg.updates if rtg is not None else []
         recording = None
         if record and chunks:
