@@ -78,7 +78,9 @@ class DuoCoreConfig(PreTrainedConfig):
         do_mask_loss_for_padding: leave out the copy-padded steps past an episode's end.
         use_rtg: execute chunks through RTG in `select_action` (the paper's deployment): every
             `n_action_steps` steps a new chunk is blended into the executing trajectory; otherwise
-            the chunk's first `n_action_steps` actions are queued as they are.
+            the chunk's first `n_action_steps` actions are queued as they are. Actions of another
+            robot (a dataset whose action size is not the representation's) are blended as targets
+            (`rtg.action_space.ActionSpace`).
         rtg: RTG settings (`--policy.rtg.smoothing=...`); rtg_velocity_limits: its per-dimension
             limits in the blending space (None: `rtg.action_space.default_velocity_limits`).
     """

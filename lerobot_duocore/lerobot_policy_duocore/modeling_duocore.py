@@ -1,6 +1,8 @@
-"""DuoCore-WB: the Astribot Suite's whole-body visuomotor diffusion-transformer policy, for LeRobot."""
+"""DuoCore-WB: the Astribot Suite's whole-body visuomotor diffusion-transformer policy, for LeRobot.
 
-from __future__ import annotations
+No `from __future__ import annotations` here: LeRobot reads `DuoCorePolicy.__init__`'s `config`
+annotation as the config class (`inspect.signature`), which postponed annotations would turn into a string.
+"""
 
 from collections import deque
 
@@ -9,6 +11,7 @@ import torch
 import torch.nn.functional as F
 from diffusers.schedulers.scheduling_ddim import DDIMScheduler
 from diffusers.schedulers.scheduling_ddpm import DDPMScheduler
+from lerobot.datasets import LeRobotDatasetMetadata
 from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.processor import NormalizerProcessorStep, TransitionKey, UnnormalizerProcessorStep
 from lerobot.processor.converters import create_transition
@@ -146,7 +149,13 @@ class DuoCorePolicy(PreTrainedPolicy):
     config_class = DuoCoreConfig
     name = "duocore"
 
-    def __init__(self, config: DuoCoreConfig, dataset_stats=None, dataset_meta=None, **kwargs):
+    def __init__(
+        self,
+        config: DuoCoreConfig,
+        dataset_stats: dict[str, dict[str, Tensor]] | None = None,
+        dataset_meta: LeRobotDatasetMetadata | None = None,
+        **kwargs,
+    ):
         super().__init__(config)
         config.validate_features()
         self.config = config
@@ -209,7 +218,8 @@ class DuoCorePolicy(PreTrainedPolicy):
         """An RTG stream on the control clock, where no time passes while RTG computes: it plans with
         the configured t2 (`rtg.processing_time`), not the measured one, so rollouts repeat exactly."""
         config = self.config
-        stream = RTGActionStream(config.rtg, config.action_representation, config.rtg_velocity_limits)
+        stream = RTGActionStream(config.rtg, config.action_representation, config.rtg_velocity_limits,
+                                 config.action_feature.shape[0])
         stream.rtg.fixed_processing_time = config.rtg.processing_time
         return stream
 

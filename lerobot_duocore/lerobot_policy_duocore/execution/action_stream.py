@@ -18,7 +18,7 @@ HISTORY = 4.0
 
 
 class ActionStream:
-    """A `ChunkExecutor` (RTG or a baseline) in the blending space of `ActionSpace(representation)`.
+    """A `ChunkExecutor` (RTG or a baseline) in the blending space of `ActionSpace(representation, dim)`.
 
     `add_chunk` composes a chunk from the target issued just before its first step (at
     observation_time - 1 / fps, from the issued targets' history) and hands it to the executor;
@@ -27,9 +27,9 @@ class ActionStream:
     the first chunk the executor starts from a neutral pose (`ActionSpace.initial`).
     """
 
-    def __init__(self, executor: ChunkExecutor, representation: str):
+    def __init__(self, executor: ChunkExecutor, representation: str, dim: int | None = None):
         self.executor = executor
-        self.space = ActionSpace(representation)
+        self.space = ActionSpace(representation, dim)
         self.fps = executor.fps
         self.started = False
         self._issued: np.ndarray | None = None
@@ -150,14 +150,18 @@ class RTGActionStream(ActionStream):
         config: `RTGConfig`.
         representation: the actions' representation (`astribot_gym.conventions.ACTION_REPRESENTATIONS`).
         velocity_limits: limits of the blending space (default `default_velocity_limits`).
+        dim: the actions' size (None: the representation's; see `ActionSpace`).
     """
 
-    def __init__(self, config: RTGConfig, representation: str, velocity_limits: Sequence[float] | None = None):
-        space = ActionSpace(representation)
-        limits = default_velocity_limits(representation) if velocity_limits is None else list(velocity_limits)
+    def __init__(self, config: RTGConfig, representation: str, velocity_limits: Sequence[float] | None = None,
+                 dim: int | None = None):
+        space = ActionSpace(representation, dim)
+        limits = (default_velocity_limits(representation, dim) if velocity_limits is None
+                  else list(velocity_limits))
         if len(limits) != space.dim:
-            raise ValueError(f"{representation}: {space.dim} velocity limits expected, got {len(limits)}")
-        super().__init__(RTGExecutor(limits, config), representation)
+            raise ValueError(f"{space.representation}: {space.dim} velocity limits expected, "
+                             f"got {len(limits)}")
+        super().__init__(RTGExecutor(limits, config), representation, dim)
         self.config = config
 
     @property

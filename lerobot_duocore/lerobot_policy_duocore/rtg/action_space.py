@@ -9,6 +9,10 @@ Blending space (the "absolute" representation), per component of the policy's ac
 | each arm (9) | pose delta (`ee_delta_ego` / `ee_delta_base`) or pose (`ee_abs`) | 7 joint targets | absolute pose in the base frame: position + 6-D rotation, per entry (deltas composed with `pose_math`); joint targets as they are |
 | head 1-2, grippers | target | target | the target itself |
 
+Actions of another size are no Astribot actions (another robot's, e.g. a LeRobot dataset's): every
+dimension is then a target, blended as it is, by default without velocity limits (representation
+`TARGETS`).
+
 Back from the blending space, a delta action is the motion between consecutive issued targets
 (`pose_math.delta`, whose Gram-Schmidt re-orthonormalizes the blended 6-D rotation), so the robot
 receives exactly the blended target path.
@@ -21,10 +25,15 @@ representation (DESIGN.md), so it is always summed there.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
+
+#: The representation of another robot's actions (every dimension a target).
+TARGETS = "targets"
 
 #: The blocks of an EE action that RTG composes: each arm's pose, and the torso.
 ARMS = tuple(cv.EE_ACTION_SLICES[f"ee_{arm}"] for arm in cv.ARMS)
@@ -37,8 +46,12 @@ EE_POSITION_SPEED = 2.0
 EE_ROTATION_RATE = 6.0
 
 
-def default_velocity_limits(representation: str) -> list[float]:
-    """Per-dimension limits of the blending space of `representation`."""
+def default_velocity_limits(representation: str, dim: int | None = None) -> list[float]:
+    """Per-dimension limits of the blending space of `ActionSpace(representation, dim)` (`TARGETS`:
+    none, inf)."""
+    space = ActionSpace(representation, dim)
+    if space.representation == TARGETS:
+        return [math.inf] * space.dim
     base = [cv.BASE_MAX_ACCEL, cv.BASE_MAX_ACCEL, cv.BASE_MAX_YAW_ACCEL]
     servo = cv.SERVO_VELOCITY_LIMITS
     if representation == "joint":
@@ -49,15 +62,24 @@ def default_velocity_limits(representation: str) -> list[float]:
 
 
 class ActionSpace:
-    """Conversions between actions of one representation and RTG's blending space."""
+    """Conversions between actions of one representation and RTG's blending space.
 
-    def __init__(self, representation: str):
+    Args:
+        representation: the actions' Astribot representation (`conventions.ACTION_REPRESENTATIONS`).
+        dim: the actions' size (None: the representation's own). Another size makes them another
+            robot's: `representation` is then `TARGETS`.
+    """
+
+    def __init__(self, representation: str, dim: int | None = None):
         if representation not in cv.ACTION_REPRESENTATIONS:
             raise ValueError(f"unknown representation {representation!r}; expected one of {cv.ACTION_REPRESENTATIONS}")
-        self.representation = representation
-        self.ee = representation != "joint"
-        self.arm_deltas = representation in ("ee_delta_ego", "ee_delta_base")
-        self.dim = len(cv.EE_ACTION_NAMES if self.ee else cv.JOINT_ACTION_NAMES)
+        own = len(cv.JOINT_ACTION_NAMES if representation == "joint" else cv.EE_ACTION_NAMES)
+        if dim is not None and dim < 1:
+            raise ValueError(f"actions need at least one dimension, got dim={dim}")
+        self.representation = representation if dim in (None, own) else TARGETS
+        self.dim = own if dim is None else dim
+        self.ee = self.representation in cv.EE_REPRESENTATIONS
+        self.arm_deltas = self.representation in ("ee_delta_ego", "ee_delta_base")
 
     def neutral_start(self) -> np.ndarray:
         """The issued target assumed before the first chunk (zero torso offset, identity poses)."""

@@ -32,7 +32,8 @@ class RTGProcessorStep(ProcessorStep):
     (called between episodes; the step also restarts on a batch-size change).
 
     Attributes:
-        representation: the actions' representation (`ee_delta_ego`, ..., `joint`).
+        representation: the actions' representation (`ee_delta_ego`, ..., `joint`; chunks of another
+            size are another robot's targets, see `rtg.action_space.ActionSpace`).
         rtg: `RTGConfig` fields as a dict.
         velocity_limits: blending-space limits (None: `rtg.action_space.default_velocity_limits`).
     """
@@ -43,7 +44,8 @@ class RTGProcessorStep(ProcessorStep):
 
     def __post_init__(self) -> None:
         self._config = RTGConfig(**self.rtg)
-        RTGActionStream(self._config, self.representation, self.velocity_limits)  # validates
+        dim = None if self.velocity_limits is None else len(self.velocity_limits)
+        RTGActionStream(self._config, self.representation, self.velocity_limits, dim)  # validates
         self._streams: list[RTGActionStream] = []
 
     def __call__(self, transition: EnvTransition) -> EnvTransition:
@@ -54,7 +56,8 @@ class RTGProcessorStep(ProcessorStep):
         now = float(extra.get(NOW, time.monotonic()))
         observed = float(extra.get(OBSERVATION_TIME, now))
         if len(self._streams) != action.shape[0]:
-            self._streams = [RTGActionStream(self._config, self.representation, self.velocity_limits)
+            dim = action.shape[2]
+            self._streams = [RTGActionStream(self._config, self.representation, self.velocity_limits, dim)
                              for _ in range(action.shape[0])]
         chunks = action.detach().cpu().double().numpy()
         times = observed + np.arange(action.shape[1]) / self._config.fps
