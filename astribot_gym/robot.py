@@ -6,7 +6,9 @@ Every task scene includes the same robot file, so one `S1` index map serves the 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from xml.etree import ElementTree
 
 import mujoco
 import numpy as np
@@ -20,8 +22,9 @@ SCENE_XML = ASSET_DIR / "scene.xml"
 KEYFRAMES = ("home", "ready", "squat")
 
 
-def load_model(scene_xml: str | Path) -> mujoco.MjModel:
-    """Compile a scene that includes the robot as `astribot_s1/scene.xml` (or is the robot's own scene).
+def load_model(scene_xml: str | Path, sensors: Sequence[tuple[str, Mapping[str, str]]] = ()) -> mujoco.MjModel:
+    """Compile a scene that includes the robot as `astribot_s1/scene.xml` (or is the robot's own scene),
+    with extra `sensors` ((MJCF sensor element, attributes), e.g. ("framepos", {"name": ..., ...})).
 
     Task scenes live outside the robot's asset folder, so the robot files are served to MuJoCo's include
     resolver by name.
@@ -30,7 +33,13 @@ def load_model(scene_xml: str | Path) -> mujoco.MjModel:
         "astribot_s1/scene.xml": SCENE_XML.read_bytes(),
         "astribot_s1/s1.xml": ROBOT_XML.read_bytes(),
     }
-    return mujoco.MjModel.from_xml_path(str(scene_xml), assets=robot_files)
+    if not sensors:
+        return mujoco.MjModel.from_xml_path(str(scene_xml), assets=robot_files)
+    root = ElementTree.parse(scene_xml).getroot()
+    block = ElementTree.SubElement(root, "sensor")
+    for tag, attributes in sensors:
+        ElementTree.SubElement(block, tag, dict(attributes))
+    return mujoco.MjModel.from_xml_string(ElementTree.tostring(root, encoding="unicode"), assets=robot_files)
 
 
 class S1:

@@ -2,8 +2,10 @@
 
 For each task, runs the task's scripted expert on seeds 0..N-1 through the env's public EE action space
 (no cameras rendered) and prints, like the paper's Table: overall successes and, per subtask, k/n where
-n counts the trials that reached the subtask (an episode ends at its first subtask failure). Writes
-JSON. Episodes run in parallel worker processes.
+n counts the trials that reached the subtask (an episode ends at its first subtask failure), and how
+many episodes never tipped the robot (`TipMonitor`; a tip does not end the episode unless the env is
+made with fail_on_tip=True) with the largest wheel lift. Writes JSON. Episodes run in parallel
+worker processes.
 
     python benchmarks/expert_success.py [--tasks StoreCatFood ThrowToy] [--episodes 100] [--workers 2]
 """
@@ -27,14 +29,16 @@ def run_episode(task: str, seed: int) -> dict:
     obs, info = env.reset(seed=seed)
     expert = env.unwrapped.task.expert()
     expert.reset(env, seed=seed)
-    steps = 0
+    steps, lift = 0, 0.0
     while True:
         obs, reward, terminated, truncated, info = env.step(expert.act(obs))
         steps += 1
+        lift = max(lift, info["wheel_lift"])
         if terminated or truncated:
             break
     env.close()
-    return {"seed": seed, "subtasks": info["subtasks"], "is_success": bool(info["is_success"]), "steps": steps}
+    return {"seed": seed, "subtasks": info["subtasks"], "is_success": bool(info["is_success"]), "steps": steps,
+            "tipped": bool(info["tipped"]), "max_wheel_lift": lift}
 
 
 def table(task: str, episodes: list[dict]) -> dict:
@@ -44,7 +48,10 @@ def table(task: str, episodes: list[dict]) -> dict:
         reached = [e for e in episodes if e["subtasks"][name] != "pending"]
         rows[name] = {"k": sum(e["subtasks"][name] == "success" for e in reached), "n": len(reached)}
     return {"overall": {"k": sum(e["is_success"] for e in episodes), "n": len(episodes)}, "subtasks": rows,
-            "failed_seeds": [e["seed"] for e in episodes if not e["is_success"]]}
+            "failed_seeds": [e["seed"] for e in episodes if not e["is_success"]],
+            "tip_free": {"k": sum(not e["tipped"] for e in episodes), "n": len(episodes)},
+            "tipped_seeds": [e["seed"] for e in episodes if e["tipped"]],
+            "max_wheel_lift_m": max(e["max_wheel_lift"] for e in episodes)}
 
 
 def main() -> None:
@@ -63,11 +70,13 @@ def main() -> None:
         for task in args.tasks:
             episodes = list(pool.map(run_episode, [task] * args.episodes, range(args.episodes)))
             results[task] = table(task, episodes)
-    print(f"{'task':<14} {'demos':>5} {'overall':>9}  subtasks")
+    print(f"{'task':<14} {'demos':>5} {'overall':>9} {'tip-free':>9}  subtasks")
     for task, r in results.items():
         subtasks = ", ".join(f"{name} {v['k']}/{v['n']}" for name, v in r["subtasks"].items())
         demos = get_task(task).protocol.demos
-        print(f"{task:<14} {demos:>5} {r['overall']['k']:>4}/{r['overall']['n']:<4}  {subtasks}")
+        tip_free = f"{r['tip_free']['k']}/{r['tip_free']['n']}"
+        print(f"{task:<14} {demos:>5} {r['overall']['k']:>4}/{r['overall']['n']:<4} {tip_free:>9}  {subtasks}"
+              f"  (largest wheel lift {100 * r['max_wheel_lift_m']:.1f} cm)")
     payload = {"episodes": args.episodes, "seconds": round(time.perf_counter() - start, 1), "tasks": results}
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(payload, indent=2) + "\n")

@@ -26,7 +26,9 @@ from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
 from astribot_gym.wbc import WholeBodyIKConfig
 
-GOAL_MEDIAN_MS = 1.0
+#: Goals: a 250 Hz IK on < 15 % of a core (median), and no solve above 1 ms but rare outliers (p99).
+GOAL_MEDIAN_MS = 0.5
+GOAL_P99_MS = 1.0
 
 
 def random_action(controller, data, rng: np.random.Generator) -> np.ndarray:
@@ -85,10 +87,10 @@ def main() -> None:
         ms = 1e3 * time_solver(solver, args.steps, args.hold, seed=0)
         results[solver] = {"median_ms": float(np.median(ms)), "p99_ms": float(np.percentile(ms, 99)),
                            "mean_ms": float(ms.mean()), "solves": int(len(ms))}
-    print(f"{'solver':<10} {'median ms':>10} {'p99 ms':>8}   goal: median <= {GOAL_MEDIAN_MS} ms")
+    print(f"{'solver':<10} {'median ms':>10} {'p99 ms':>8}   goal: median <= {GOAL_MEDIAN_MS} ms, p99 <= {GOAL_P99_MS} ms")
     for solver, r in results.items():
         print(f"{solver:<10} {r['median_ms']:>10.3f} {r['p99_ms']:>8.3f}")
-    payload = {"solvers": results, "goal_median_ms": GOAL_MEDIAN_MS,
+    payload = {"solvers": results, "goal_median_ms": GOAL_MEDIAN_MS, "goal_p99_ms": GOAL_P99_MS,
                "setup": {"steps": args.steps, "hold": args.hold, "cpu": platform.processor() or platform.machine()}}
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(payload, indent=2) + "\n")

@@ -2,7 +2,9 @@
 
 Measures, in one process on one core:
 - env steps/s without rendering (joint mode, a moving whole-body trajectory) and the real-time factor;
-- a bare `mj_step` loop replaying the same controls on the same model, and the env's overhead over it;
+- a bare `mj_step` loop replaying the same controls on the same model, and the env's overhead over it
+  (the env also records every physics step's sensors and runs the tip monitor);
+- env steps/s in the end-effector mode (whole-body IK at 100 Hz inside each step, hands circling);
 - render frames/s of one 224x224 camera, and the rate of full 3-camera observations.
 Each figure is the median of several interleaved trials. Prints a table and writes JSON.
 
@@ -41,6 +43,21 @@ def moving_actions(env, steps: int) -> np.ndarray:
         actions[:, 3 + cv.SERVO_DOFS.index(f"arm_{arm}_1")] += sign * 0.4 * np.sin(1.1 * t)
         actions[:, 3 + cv.SERVO_DOFS.index(f"arm_{arm}_4")] += 0.3 * np.sin(0.9 * t)
         actions[:, 3 + cv.SERVO_DOFS.index(f"gripper_{arm}")] = 0.5 + 0.5 * np.sin(2.0 * t)
+    return actions
+
+
+def ee_actions(env, steps: int) -> np.ndarray:
+    """End-effector actions (ee_delta_ego): the base weaving, both hands circling 10 cm in their own frames."""
+    hold = env.unwrapped.hold_action()
+    t = np.arange(steps) / cv.CONTROL_HZ
+    actions = np.tile(hold, (steps, 1))
+    at = cv.EE_ACTION_SLICES
+    actions[:, at["base"].start] = 0.3 * np.sin(0.5 * t)
+    for arm in cv.ARMS:
+        position = at[f"ee_{arm}"].start
+        speed = 0.1 * 2 * np.pi / 4.0 * cv.CONTROL_DT  # a 10 cm circle every 4 s
+        actions[:, position] = -speed * np.sin(2 * np.pi * t / 4.0)
+        actions[:, position + 1] = speed * np.cos(2 * np.pi * t / 4.0)
     return actions
 
 
@@ -107,13 +124,22 @@ def main() -> None:
     one.close()
     three.close()
 
+    ee_env = gym.make("Astribot/S1Empty-v0", cameras=(), action_mode="ee")
+    ee_env.reset(seed=0)
+    ee_stream = ee_actions(ee_env, args.steps // 2)
+    ee_times = [time_env(ee_env, ee_stream)[0] for _ in range(args.trials)]
+    ee_env.close()
+
     env_s, bare_s = float(np.median(env_times)), float(np.median(bare_times))
+    ee_s = float(np.median(ee_times))
     overheads = [e / b - 1.0 for e, b in zip(env_times, bare_times)]
     results = {
         "env_steps_per_s": args.steps / env_s,
         "real_time_factor": sim_seconds / env_s,
         "bare_real_time_factor": sim_seconds / bare_s,
         "env_overhead_over_bare": float(np.median(overheads)),
+        "ee_env_steps_per_s": len(ee_stream) / ee_s,
+        "ee_real_time_factor": len(ee_stream) / cv.CONTROL_HZ / ee_s,
         "render_fps_per_224_camera": args.frames / float(np.median(one_times)),
         "observation_hz_3_cameras_224": args.frames / float(np.median(three_times)),
         "goals": GOALS,
@@ -134,6 +160,8 @@ def main() -> None:
         ("real-time factor (env)", f"{results['real_time_factor']:.1f}x", f">= {GOALS['real_time_factor_min']:.0f}x"),
         ("real-time factor (bare mj_step)", f"{results['bare_real_time_factor']:.1f}x", ""),
         ("env overhead over bare", f"{100 * results['env_overhead_over_bare']:.1f} %", f"<= {100 * GOALS['overhead_max']:.0f} %"),
+        ("EE-mode env steps/s (no rendering)", f"{results['ee_env_steps_per_s']:.0f}", ""),
+        ("real-time factor (EE mode)", f"{results['ee_real_time_factor']:.1f}x", ""),
         ("render fps, one 224x224 camera", f"{results['render_fps_per_224_camera']:.1f}", ""),
         ("3-camera observations / s", f"{results['observation_hz_3_cameras_224']:.1f}", f">= {GOALS['observation_hz_min']:.0f}"),
     ]

@@ -32,7 +32,7 @@ def test_sim_speed_benchmark_writes_json(tmp_path):
            "--trials", "1", "--output", str(out)]
     subprocess.run(cmd, check=True, capture_output=True, timeout=300)
     results = json.loads(out.read_text())
-    for key in ("real_time_factor", "env_overhead_over_bare", "render_fps_per_224_camera",
+    for key in ("real_time_factor", "env_overhead_over_bare", "ee_env_steps_per_s", "render_fps_per_224_camera",
                 "observation_hz_3_cameras_224"):
         assert results[key] > (-1 if key == "env_overhead_over_bare" else 0)
 

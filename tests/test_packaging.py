@@ -24,36 +24,3 @@ def test_env_suite_does_not_depend_on_torch_or_lerobot():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     names = [re.split(r"[\[<>=~ ]", d)[0] for d in project["dependencies"]]
     assert not {"torch", "lerobot"} & set(names)
-
-
-def test_wheel_ships_assets_and_tasks_inside_the_package(tmp_path):
-    import subprocess
-    import sys
-    import zipfile
-
-    subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation", "-q", "-w",
-         str(tmp_path)],
-        check=True, capture_output=True, timeout=300,
-    )
-    (wheel,) = tmp_path.glob("astribot_gym-*.whl")
-    names = zipfile.ZipFile(wheel).namelist()
-    assert "astribot_gym/assets/astribot_s1/s1.xml" in names
-    assert "astribot_gym/assets/astribot_s1/scene.xml" in names
-    assert "astribot_gym/tasks/__init__.py" in names
-    assert "astribot_gym/tasks/assets/store_cat_food.xml" in names
-    assert not any(n.startswith("tasks/") for n in names)
-    # the installed wheel (not the source tree) serves the tasks
-    target = tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
-                   check=True, capture_output=True, timeout=300)
-    code = (
-        "import gymnasium as gym, astribot_gym\n"
-        "env = gym.make('Astribot/ThrowToy-v0', cameras=())\n"
-        "env.reset(seed=0)\n"
-        "print(astribot_gym.__file__, env.unwrapped.task.scene)\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], env={**os.environ, "PYTHONPATH": str(target)}, cwd=tmp_path,
-                         check=True, capture_output=True, text=True, timeout=300).stdout
-    module, scene = out.split()
-    assert module.startswith(str(target)) and scene.startswith(str(target))

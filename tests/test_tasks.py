@@ -47,22 +47,37 @@ def test_same_seed_same_episode_and_different_seeds_differ(name):
     assert a[3]["is_success"] is False and a[3]["subtask_index"] == 0
 
 
-def test_randomization_stays_in_documented_ranges():
-    env = gym.make("Astribot/StoreCatFood-v0", cameras=()).unwrapped
-    for seed in range(20):
-        env.reset(seed=seed)
-        bag, cabinet = env.ctx.position("cat_food"), env.ctx.position("cabinet")
-        assert 0.52 <= bag[0] <= 0.62 and -0.04 <= bag[1] <= 0.04
-        assert 1.2 <= cabinet[0] <= 1.3 and -0.05 <= cabinet[1] <= 0.05
-        assert 1.6 <= env.ctx.joint("door") <= 1.85
-        assert np.all(np.abs(env.ctx.position("base")[:2]) <= 0.03)
-    env.close()
-    env = gym.make("Astribot/ThrowToy-v0", cameras=()).unwrapped
-    for seed in range(20):
-        env.reset(seed=seed)
-        toy = env.ctx.position("toy")
-        assert 0.5 <= toy[0] <= 0.65 and -0.25 <= toy[1] <= -0.05
-    env.close()
+def test_randomization_stays_in_the_ranges_each_task_declares():
+    from astribot_gym.tasks import store_cat_food, throw_toy
+
+    readers = {
+        "StoreCatFood": (store_cat_food.RANGES, lambda env: {
+            "bag_x": env.ctx.position("cat_food")[0], "bag_y": env.ctx.position("cat_food")[1],
+            "bag_yaw": _yaw(env.ctx.rotation("cat_food")),
+            "cabinet_x": env.ctx.position("cabinet")[0], "cabinet_y": env.ctx.position("cabinet")[1],
+            "door": env.ctx.joint("door")}),
+        "ThrowToy": (throw_toy.RANGES, lambda env: {
+            "toy_x": env.ctx.position("toy")[0], "toy_y": env.ctx.position("toy")[1],
+            "toy_yaw": _yaw(env.ctx.rotation("toy"))}),
+    }
+    for name, (ranges, read) in readers.items():
+        env = gym.make(f"Astribot/{name}-v0", cameras=()).unwrapped
+        seen = {key: [] for key in ranges}
+        for seed in range(20):
+            env.reset(seed=seed)
+            base = env.data.qpos[env.robot.qpos_adr[:3]]
+            values = {**read(env), "base_x": base[0], "base_y": base[1], "base_yaw": base[2]}
+            assert set(values) == set(ranges), name
+            for key, value in values.items():
+                seen[key].append(value)
+        for key, (low, high) in ranges.items():
+            assert low - 1e-9 <= min(seen[key]) and max(seen[key]) <= high + 1e-9, (name, key)
+            assert max(seen[key]) - min(seen[key]) > 0.5 * (high - low), (name, key)  # the range is used
+        env.close()
+
+
+def _yaw(rotation: np.ndarray) -> float:
+    return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
 
 
 def _spec_with(name: str, **changes):
@@ -235,6 +250,45 @@ def test_toy_landing_distance(distance, beyond):
     assert far(ctx) is beyond
 
 
+def _hold_toy_in_right_gripper(env) -> None:
+    import mujoco
+
+    m, d = env.model, env.data
+    ee = d.site_xpos[env.robot.ee_site_ids["right"]].copy()
+    jaw = d.site_xmat[env.robot.ee_site_ids["right"]].reshape(3, 3)[:, 0]
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, np.column_stack([jaw, np.cross([0, 0, 1.0], jaw), [0, 0, 1.0]]).ravel())
+    _set_free(env, "toy", ee, quat)
+    for finger in ("gripper_right_l", "gripper_right_r"):
+        d.qpos[m.jnt_qposadr[m.joint(finger).id]] = 0.0475 - 0.0195
+    _forward(env)
+
+
+def test_a_toy_landing_at_1_95_m_that_slides_past_2_m_is_a_short_throw():
+    """The first floor contact is found at the physics step it happens: a toy that lands at ~1.95 m and
+    slides on beyond 2 m within the same 50 ms env step fails the throw."""
+    env = gym.make("Astribot/ThrowToy-v0", cameras=()).unwrapped
+    env.reset(seed=0)
+    ctx = env.ctx
+    landing = P.Landing("toy")
+    far, near = P.LandedBeyond(landing, 2.0), P.LandedWithin(landing, 2.0)
+    _hold_toy_in_right_gripper(env)
+    assert P.Grasped("toy", ("right",))(ctx) and landing.landing_distance(ctx) is None  # armed
+    # released: 1.5 cm above the floor, 1.70 m out, flying outward at 4 m/s
+    base = ctx.position("base")
+    _set_free(env, "toy", [base[0] + 1.70, base[1], 0.035])
+    dof = env.model.jnt_dofadr[env.model.joint("toy").id]
+    env.data.qvel[dof : dof + 3] = [4.0, 0.0, 0.0]
+    _forward(env)
+    env.actuate(env.hold_action())  # two 50 ms steps: it lands after ~55 ms, then slides and hops on
+    env.actuate(env.hold_action())
+    distance = landing.landing_distance(ctx)
+    assert distance is not None and 1.9 < distance < 2.0
+    assert near(ctx) and not far(ctx)
+    after = float(np.linalg.norm((ctx.position("toy") - ctx.position("base"))[:2]))
+    assert after > 2.0  # judged at the env step, the same throw would have counted as beyond 2 m
+
+
 def test_sustained_and_dropped(cat_food):
     env = cat_food
     ctx = env.ctx
@@ -244,3 +298,60 @@ def test_sustained_and_dropped(cat_food):
     assert not sustained(ctx)
     env.data.time += 0.5
     assert sustained(ctx)
+
+
+@pytest.mark.parametrize("name", TASK_NAMES)
+def test_info_reports_the_conditions_behind_each_verdict(name):
+    env = gym.make(f"Astribot/{name}-v0", cameras=()).unwrapped
+    _, info = env.reset(seed=0)
+    first = env.task.subtasks[0]
+    assert set(info["conditions"]) == {first.name}
+    assert set(info["conditions"][first.name]) == set(first.conditions) | {"timed_out"}
+    _, _, _, _, info = env.step(env.hold_action())
+    assert all(isinstance(v, bool) for v in info["conditions"][first.name].values())
+    assert info["tipped"] is False and info["min_wheel_load"] > 0
+    env.close()
+
+
+class _Signals:
+    """A constructed physics-rate history of one object (what `TaskContext.samples` returns)."""
+
+    def __init__(self, held, speed):
+        self.held, self.speed = np.asarray(held, float), np.asarray(speed, float)
+        self.memory: dict = {}
+
+    def sample_times(self):
+        return np.arange(len(self.held)) * 0.002
+
+    def samples(self, body, kind):
+        return {"touches_robot": self.held[:, None], "vel": np.column_stack([self.speed, 0 * self.speed,
+                                                                            0 * self.speed])}[kind]
+
+
+@pytest.mark.parametrize("held, speed, verdict", [
+    ([1, 1, 0, 0, 0], [0.1, 0.1, 0.2, 0.1, 0.01], True),     # set down: slow after the release, then at rest
+    ([1, 1, 0, 0, 0], [0.1, 0.1, 0.4, 1.2, 1.4], False),     # let go above the shelf: it falls
+    ([1, 1, 0, 0, 0], [1.5, 1.5, 1.5, 1.4, 1.3], False),     # tossed: fast at the release
+    ([1, 1, 0, 0, 0], [0.1, 0.1, 0.3, 0.2, 0.1], None),      # released, still moving: no verdict yet
+    ([0, 0, 0, 0, 0], [0.0, 0.0, 0.0, 0.0, 0.0], None),      # never held: nothing was placed
+    ([1, 0, 0, 1, 0, 0], [0.1, 0.8, 0.6, 0.1, 0.1, 0.01], True),  # a fumble, grasped again, set down
+])
+def test_placement_tells_setting_down_from_dropping_and_tossing(held, speed, verdict):
+    placement = P.Placement("cat_food", speed=0.5)
+    assert placement.verdict(_Signals(held, speed)) is verdict
+
+
+def test_store_needs_both_arms_and_fails_a_one_armed_carry(cat_food):
+    from astribot_gym.tasks.store_cat_food import store
+
+    env, ctx = cat_food, cat_food.ctx
+    _set_free(env, "cat_food", ctx.position("cat_food") + [0.0, 0.0, 0.3])  # up in the air, held by nothing
+    _forward(env)
+    assert not store["lifted_with_both_arms"](ctx) and not store["carried_with_one_arm"](ctx)
+    _set_free(env, "cat_food", ctx.ee_position("left"))  # in the left gripper only, 1 m up
+    _forward(env)
+    assert {env.model.geom(g).name for g in ctx.geoms_touching("cat_food")} <= {
+        f"left_{part}_{side}" for part in ("pad", "finger") for side in "lr"}
+    assert P.HandsOn("cat_food", ("left",))(ctx) and not P.HandsOn("cat_food", ("left", "right"))(ctx)
+    assert store["carried_with_one_arm"](ctx)
+    assert not store["lifted_with_both_arms"](ctx)

@@ -13,9 +13,11 @@ from gymnasium import spaces
 
 from astribot_gym import conventions as cv
 from astribot_gym.controllers import EEController, JointController
+from astribot_gym.physics_log import PhysicsLog
 from astribot_gym.pose_math import pose_to_vector
 from astribot_gym.rendering import CameraRenderer, Viewer
 from astribot_gym.robot import KEYFRAMES, SCENE_XML, S1, load_model
+from astribot_gym.tip_monitor import TipMonitor
 from astribot_gym.wbc import WholeBodyIKConfig
 
 ACTION_MODES = ("joint", "ee")
@@ -40,6 +42,11 @@ class AstribotEnv(gym.Env):
     - `action_mode="joint"` (25-D): base velocity (vx, vy, wz) in the base frame, then targets for
       torso_1..4, head_1..2, arm_left_1..7, arm_right_1..7 (rad) and gripper_left / gripper_right
       (0 open, 1 closed); see `JointController`.
+
+    Safety: `info["tipped"]`, `info["min_wheel_load"]` (N) and `info["wheel_lift"]` (m) come from
+    `TipMonitor`, which checks at every physics step that four wheels could carry the robot's actual
+    motion (the base itself rides on planar joints and cannot fall) and integrates the pivot where
+    they could not; `tipped` stays true for the rest of the episode.
 
     Observation: `agent_pos` (43-D float32, `conventions.STATE_NAMES`) and, unless `cameras` is empty,
     `pixels`: one uint8 H x W x 3 image per camera.
@@ -79,11 +86,14 @@ class AstribotEnv(gym.Env):
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}")
         if init_keyframe not in KEYFRAMES:
             raise ValueError(f"init_keyframe must be one of {KEYFRAMES}, got {init_keyframe!r}")
-        self.model = load_model(scene_xml)
+        self.model = self._load_model(scene_xml)
         if abs(self.model.opt.timestep - cv.PHYSICS_DT) > 1e-12:
             raise ValueError(f"{scene_xml} must use timestep {cv.PHYSICS_DT}, not {self.model.opt.timestep}")
         self.data = mujoco.MjData(self.model)
         self.robot = S1(self.model)
+        #: Every physics step's sensor readings since the last `evaluate` (events at physics rate).
+        self.physics_log = PhysicsLog(self.model)
+        self.tip_monitor = TipMonitor(self.model)
         self.controller: JointController | EEController = (
             JointController(self.robot)
             if action_mode == "joint"
@@ -122,6 +132,8 @@ class AstribotEnv(gym.Env):
         self._initialize_episode()
         self.robot.hold(self.data)
         mujoco.mj_forward(self.model, self.data)
+        self.physics_log.clear()
+        self.tip_monitor.reset(self.data)
         self.controller.reset(self.data)
         return self._observation(), self._info()
 
@@ -147,9 +159,12 @@ class AstribotEnv(gym.Env):
         return self.applied_action
 
     def evaluate(self) -> tuple[float, bool, bool, dict[str, Any]]:
-        """(reward, terminated, truncated, info) of the state now; call once per 50 ms control step
-        (tasks count their time limit in calls)."""
+        """(reward, terminated, truncated, info) of the state now, judging every physics step since the
+        last call (`physics_log`: tipping, task events); call once per 50 ms control step (tasks count
+        their time limit in calls)."""
+        self.tip_monitor.update(self.physics_log)
         reward, terminated, truncated = self._evaluate()
+        self.physics_log.clear()
         return reward, terminated, truncated, self._info()
 
     def observe(self) -> dict[str, Any]:
@@ -204,13 +219,20 @@ class AstribotEnv(gym.Env):
         return out.copy()
 
     def _advance(self, physics_steps: int) -> None:
-        mujoco.mj_step(self.model, self.data, physics_steps)
+        model, data, log = self.model, self.data, self.physics_log
+        for _ in range(physics_steps):
+            mujoco.mj_step(model, data)
+            log.record(data)
 
     def _observation(self) -> dict[str, Any]:
         obs: dict[str, Any] = {"agent_pos": self.state_vector().astype(np.float32)}
         if self._camera_renderer is not None:
             obs["pixels"] = self._camera_renderer.render(self.data)
         return obs
+
+    def _load_model(self, scene_xml: str | Path) -> mujoco.MjModel:
+        """Hook: compile the scene (a task adds its objects' sensors)."""
+        return load_model(scene_xml)
 
     def _initialize_episode(self) -> None:
         """Hook: draw the episode's initial state into `self.data` (after the keyframe, before the
@@ -221,7 +243,8 @@ class AstribotEnv(gym.Env):
         return 0.0, False, False
 
     def _info(self) -> dict[str, Any]:
-        return {"sim_time": self.data.time}
+        return {"sim_time": self.data.time, "tipped": self.tip_monitor.tipped,
+                "min_wheel_load": self.tip_monitor.min_wheel_load, "wheel_lift": self.tip_monitor.wheel_lift}
 
     def _check_physics(self) -> None:
         if self._bad_qacc.number:

@@ -132,6 +132,8 @@
       <geom class="visual_dark" type="cylinder" size="0.04 0.03" pos="0.17393 0.16893 0.073397"/>
       <geom class="visual_dark" type="cylinder" size="0.04 0.03" pos="-0.17959 -0.17459 0.157397"/>
       <geom name="base_shell" class="base_collision" type="box" size="0.28 0.27 0.095" pos="0 0 0.02"/>
+      <!-- on the floor under the base's centre: where the wheels' ground reaction is measured (tip monitor) -->
+      <site name="base_ground" pos="0 0 -0.095"/>
 
       <body name="torso_link_1" pos="0 0 0.12" quat="0.5 -0.5 0.5 0.5" gravcomp="1">
         <joint name="torso_1" class="torso" range="0 1.5"/>
@@ -407,6 +409,14 @@
              actlimited="true" actrange="0 1" forcerange="-140 140" gainprm="455" biastype="affine"
              biasprm="0 -10000 -300"/>
   </actuator>
+
+  <!-- The wrench the ground must exert on the robot (through the base's planar joints and the directions
+       they hold rigid) for its actual motion, at base_ground in the base frame: `astribot_gym.tip_monitor`
+       turns it into wheel loads at every physics step. -->
+  <sensor>
+    <force name="ground_force" site="base_ground"/>
+    <torque name="ground_torque" site="base_ground"/>
+  </sensor>
 
   <!-- qpos order: base_x base_y base_yaw | torso_1..4 | head_1 head_2 | arm_left_1..7 | left fingers l r |
        arm_right_1..7 | right fingers l r.  act order (the servo targets): the 25 actuators. ctrl is 0. -->

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -28,6 +28,9 @@ class Subtask:
         failure: becomes true when the subtask can no longer succeed (the episode then ends).
         time_budget: seconds allowed from the moment the subtask becomes active.
         progress: optional shaping term in [0, 1] for the dense reward.
+        conditions: the named flags behind the verdict (usually the predicates `success` and `failure`
+            are built from), reported in `info["conditions"][name]` while the subtask is active and
+            kept as they were when it ended, so a user can see why an episode failed.
     """
 
     name: str
@@ -36,6 +39,7 @@ class Subtask:
     failure: Predicate | None = None
     time_budget: float = 20.0
     progress: Callable[["TaskContext"], float] | None = None
+    conditions: Mapping[str, Predicate] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,10 @@ from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
 
 
+#: Time (s) a skill's motion takes to reach full speed and to stop from it.
+RAMP_SECONDS = 0.5
+
+
 def gripper_pose(position: np.ndarray, approach: np.ndarray, jaw: np.ndarray) -> np.ndarray:
     """Pose vector for an end effector at `position` approaching along `approach` with the jaws closing
     along `jaw` (made orthogonal to the approach)."""
@@ -86,17 +90,35 @@ class Skills:
         torso_speed: float = 0.6,
         settle: tuple[float, float] | None = (0.01, 0.05),
         timeout: float = 6.0,
+        ramp: float = RAMP_SECONDS,
     ) -> Iterator[np.ndarray]:
-        """Move the arm targets to `goals` (base frame) at `speed` (m/s) / `angular_speed` (rad/s), and the
-        torso toward the posture `torso` at `torso_speed` (rad/s). Ends once the targets are there and,
-        unless `settle` is None, the hands track them within (m, rad)."""
+        """Move the arm targets to `goals` (base frame) at up to `speed` (m/s) / `angular_speed` (rad/s),
+        and the torso toward the posture `torso` at up to `torso_speed` (rad/s). Ends once the targets
+        are there and, unless `settle` is None, the hands track them within (m, rad).
+
+        Every component follows one trapezoidal profile: the fraction f of full speed rises and falls
+        by at most dt / `ramp` per step, and f <= sqrt(2 T / ramp) with T the time the slowest
+        component still needs at full speed, so motions start and stop within `ramp` seconds instead
+        of at the joints' acceleration limits (whose reaction forces would tip the robot)."""
         dt = cv.CONTROL_DT
+        fraction = 0.0
         for _ in range(round(timeout / dt)):
-            step = {arm: pm.limit_distance(goal, self.target(arm), speed * dt, angular_speed * dt)
+            remaining = [max(pm.pose_error(self.target(arm), goal) / np.array([speed, angular_speed]))
+                         for arm, goal in goals.items()]
+            if torso is not None:
+                remaining.append(np.max(np.abs(np.asarray(torso) - self.controller.torso_target)) / torso_speed)
+            to_go = max(remaining, default=0.0)
+            if ramp > 0:  # (the floor of one ramp step per step keeps the last approach finite)
+                fraction = max(min(1.0, fraction + dt / ramp, np.sqrt(2.0 * to_go / ramp)), dt / ramp)
+            else:
+                fraction = 1.0
+            step = {arm: pm.limit_distance(goal, self.target(arm), fraction * speed * dt,
+                                           fraction * angular_speed * dt)
                     for arm, goal in goals.items()}
             delta = None
             if torso is not None:
-                delta = np.clip(np.asarray(torso) - self.controller.torso_target, -torso_speed * dt, torso_speed * dt)
+                reach = fraction * torso_speed * dt
+                delta = np.clip(np.asarray(torso) - self.controller.torso_target, -reach, reach)
             yield self.action(step, delta)
             there = all(pm.pose_error(self.target(arm), goal) < (1e-4, 1e-3) for arm, goal in goals.items())
             torso_there = torso is None or np.allclose(self.controller.torso_target, torso, atol=1e-3)

@@ -27,6 +27,17 @@ class Grasped:
 
 
 @dataclass(frozen=True)
+class HandsOn:
+    """Every arm in `arms` touches `body` with at least one finger pad."""
+
+    body: str
+    arms: tuple[str, ...] = ("left",)
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        return all(ctx.pads_touching(self.body, arm) >= 1 for arm in self.arms)
+
+
+@dataclass(frozen=True)
 class Lifted:
     """The frame of `body` is more than `height` (m) above the floor."""
 
@@ -140,42 +151,161 @@ class BaseInRegion:
 
 @dataclass(frozen=True)
 class Dropped:
-    """`body` was held above `height` (m) and has since touched the floor (stateful)."""
+    """`body` was held above `height` (m) and has since touched the floor (stateful; judged at every
+    physics step)."""
 
     body: str
     height: float = 0.15
 
     def __call__(self, ctx: TaskContext) -> bool:
-        key = (self, "lifted")
-        if ctx.robot_touching(self.body) and ctx.position(self.body)[2] > self.height:
-            ctx.memory[key] = True
-        return bool(ctx.memory.get(key)) and ctx.touches_floor(self.body)
+        key = (self, "lifted_at")
+        t = ctx.sample_times()
+        if key not in ctx.memory:
+            held = ctx.samples(self.body, "touches_robot")[:, 0] > 0
+            lifted = np.flatnonzero(held & (ctx.samples(self.body, "pos")[:, 2] > self.height))
+            if len(lifted) == 0:
+                return False
+            ctx.memory[key] = t[lifted[0]]
+        floor = ctx.samples(self.body, "touches_floor")[:, 0] > 0
+        if np.any(floor & (t >= ctx.memory[key])):
+            ctx.memory[(self, "dropped")] = True
+        return bool(ctx.memory.get((self, "dropped")))
 
 
 @dataclass(frozen=True)
 class Landing:
     """Where `body` first touches the floor after leaving the robot's hand (stateful).
 
-    `landing_distance(ctx)` is None until then, afterwards the horizontal distance (m) between the first
-    floor contact and the robot's base at that moment. The body must have been lifted above
-    `armed_height` while held for the throw to count.
+    Judged at every physics step (`TaskContext.samples`): the throw is armed once the body is held
+    above `armed_height`, released at the first step after that without robot contact, and lands at
+    the first floor contact from then on. `landing_distance(ctx)` is None until then, afterwards the
+    horizontal distance (m) between the body and the robot's base at that physics step.
     """
 
     body: str
     armed_height: float = 0.15
 
     def landing_distance(self, ctx: TaskContext) -> float | None:
-        state = ctx.memory.setdefault(self, {"armed": False, "released": False, "distance": None})
+        state = ctx.memory.setdefault(self, {"armed": None, "released": None, "distance": None})
         if state["distance"] is not None:
             return state["distance"]
-        held = ctx.robot_touching(self.body)
-        if held and ctx.position(self.body)[2] > self.armed_height:
-            state["armed"] = True
-        if state["armed"] and not held:
-            state["released"] = True
-        if state["released"] and ctx.touches_floor(self.body):
-            state["distance"] = float(np.linalg.norm((ctx.position(self.body) - ctx.position("base"))[:2]))
+        t = ctx.sample_times()
+        held = ctx.samples(self.body, "touches_robot")[:, 0] > 0
+        position = ctx.samples(self.body, "pos")
+        if state["armed"] is None:
+            armed = np.flatnonzero(held & (position[:, 2] > self.armed_height))
+            if len(armed) == 0:
+                return None
+            state["armed"] = t[armed[0]]
+        if state["released"] is None:
+            released = np.flatnonzero(~held & (t >= state["armed"]))
+            if len(released) == 0:
+                return None
+            state["released"] = t[released[0]]
+        floor = ctx.samples(self.body, "touches_floor")[:, 0] > 0
+        landed = np.flatnonzero(floor & (t >= state["released"]))
+        if len(landed) == 0:
+            return None
+        i = landed[0]
+        state["distance"] = float(np.linalg.norm((position[i] - ctx.samples("base", "pos")[i])[:2]))
         return state["distance"]
+
+
+@dataclass(frozen=True)
+class ReleasedInFlight:
+    """`landing`'s body has left the hand after the throw was armed (stateful)."""
+
+    landing: Landing
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        self.landing.landing_distance(ctx)
+        return ctx.memory[self.landing]["released"] is not None
+
+
+@dataclass(frozen=True)
+class Placement:
+    """How `body` was last let go of (stateful; judged at every physics step).
+
+    `verdict(ctx)`: None while the robot holds it, before any release, and while it still moves after
+    one; True once, after the last release, it has come to rest (below `rest_speed`) without ever
+    moving faster than `speed` (m/s): set down, not dropped or tossed; False as soon as it moved
+    faster than `speed` after a release. A new grasp starts a new placement.
+    """
+
+    body: str
+    speed: float = 0.5
+    rest_speed: float = 0.05
+
+    def verdict(self, ctx: TaskContext) -> bool | None:
+        state = ctx.memory.setdefault(self, {"at": -np.inf, "fast": False, "verdict": None, "held": False})
+        t = ctx.sample_times()
+        new = t > state["at"]  # each physics step is judged once, however often this is called
+        held = ctx.samples(self.body, "touches_robot")[new, 0] > 0
+        speed = np.linalg.norm(ctx.samples(self.body, "vel")[new], axis=1)
+        for is_held, v in zip(held.tolist(), speed.tolist()):
+            if is_held:
+                state.update(held=True, fast=False, verdict=None)
+            elif state["held"] and state["verdict"] is None:
+                state["fast"] = state["fast"] or v > self.speed
+                if state["fast"]:
+                    state["verdict"] = False
+                elif v < self.rest_speed:
+                    state["verdict"] = True
+        if new.any():
+            state["at"] = float(t[new][-1])
+        return state["verdict"]
+
+
+@dataclass(frozen=True)
+class PlacedGently:
+    """`placement`'s body was set down: at rest after its release, never fast (`Placement`)."""
+
+    placement: Placement
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        return self.placement.verdict(ctx) is True
+
+
+@dataclass(frozen=True)
+class DroppedOrTossed:
+    """`placement`'s body moved faster than the placement speed after a release (`Placement`)."""
+
+    placement: Placement
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        return self.placement.verdict(ctx) is False
+
+
+@dataclass(frozen=True)
+class LiftedWhile:
+    """`body`'s frame has been above `height` (m) while `holding` held (stateful: stays true)."""
+
+    body: str
+    height: float
+    holding: Predicate
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        if not ctx.memory.get(self) and ctx.position(self.body)[2] > self.height and self.holding(ctx):
+            ctx.memory[self] = True
+        return bool(ctx.memory.get(self))
+
+
+@dataclass(frozen=True)
+class CarriedWithout:
+    """`body` has been carried (above `height` (m), touching nothing but the robot) while `holding` did
+    not hold (stateful: stays true): e.g. a two-handed object lifted with one hand."""
+
+    body: str
+    height: float
+    holding: Predicate
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        if not ctx.memory.get(self) and ctx.position(self.body)[2] > self.height:
+            touching = ctx.geoms_touching(self.body)
+            carried = bool(touching) and all(ctx.is_robot_geom(g) for g in touching)
+            if carried and not self.holding(ctx):
+                ctx.memory[self] = True
+        return bool(ctx.memory.get(self))
 
 
 @dataclass(frozen=True)

@@ -12,19 +12,43 @@ class SubtaskTracker:
     """Walks the ordered subtasks: the active one is the first pending one.
 
     Each `update` checks the active subtask: success moves on to the next (several may complete in one
-    step); failure, or its time budget running out, fails it and ends the episode.
+    step); failure, or its time budget running out, fails it and ends the episode. `conditions` holds
+    each reached subtask's named flags (`Subtask.conditions`, plus `timed_out` and, through
+    `fail_active`, robot-level reasons such as `tipped`) as of its last evaluation.
     """
 
     def __init__(self, subtasks: tuple[Subtask, ...]):
         self.subtasks = subtasks
         self.status: dict[str, str] = {}
+        self.conditions: dict[str, dict[str, bool]] = {}
         self.active = 0
         self._started = 0.0
 
     def reset(self, ctx: TaskContext) -> None:
         self.status = {s.name: PENDING for s in self.subtasks}
+        self.conditions = {}
         self.active = 0
         self._started = ctx.time
+        self._evaluate_conditions(ctx)
+
+    def _evaluate_conditions(self, ctx: TaskContext) -> None:
+        if self.active < len(self.subtasks):
+            subtask = self.subtasks[self.active]
+            flags = {name: bool(p(ctx)) for name, p in subtask.conditions.items()}
+            flags["timed_out"] = ctx.time - self._started > subtask.time_budget + 1e-9
+            self.conditions[subtask.name] = flags
+
+    def note_active(self, flag: str) -> None:
+        """Set a robot-level flag (e.g. `tipped`) in the active subtask's conditions."""
+        if self.active < len(self.subtasks):
+            self.conditions.setdefault(self.subtasks[self.active].name, {})[flag] = True
+
+    def fail_active(self, reason: str) -> None:
+        """Fail the active subtask for a reason outside its own predicates (e.g. the robot tipped)."""
+        if not self.failed and self.active < len(self.subtasks):
+            name = self.subtasks[self.active].name
+            self.status[name] = FAILED
+            self.conditions.setdefault(name, {})[reason] = True
 
     @property
     def failed(self) -> bool:
@@ -37,6 +61,7 @@ class SubtaskTracker:
     def update(self, ctx: TaskContext) -> None:
         while not self.failed and self.active < len(self.subtasks):
             subtask = self.subtasks[self.active]
+            self._evaluate_conditions(ctx)
             if subtask.success(ctx):
                 self.status[subtask.name] = SUCCESS
                 self.active += 1

@@ -6,8 +6,10 @@ from typing import Any
 
 from astribot_gym import conventions as cv
 from astribot_gym.envs.astribot_env import AstribotEnv
+from astribot_gym.robot import load_model
 from astribot_gym.tasks import get_task
 from astribot_gym.tasks.context import TaskContext
+from astribot_gym.tasks.object_signals import object_bodies, object_sensors
 from astribot_gym.tasks.spec import TaskSpec
 from astribot_gym.tasks.subtask_tracker import SubtaskTracker
 
@@ -19,7 +21,11 @@ class TaskEnv(AstribotEnv):
 
     Episodes end (`terminated`) at the first subtask failure or when every subtask succeeded, and are
     truncated at the task's time limit. `info` holds `subtasks` (name -> "pending" / "success" /
-    "failed"), `subtask_index` (the active subtask; its count once all succeeded) and `is_success`.
+    "failed"), `conditions` (subtask -> the named flags behind its verdict, as of its last
+    evaluation), `subtask_index` (the active subtask; its count once all succeeded) and `is_success`.
+    A tip of the robot (`info["tipped"]`, `TipMonitor`) is noted in the running subtask's conditions,
+    and fails it with `fail_on_tip=True` (off by default until the scripted experts are dynamically
+    feasible: see the README).
 
     Rewards: "dense" (default) is the staged progress in [0, 1] each step, completed subtasks plus the
     active one's shaping term over the number of subtasks; "sparse" is 1 on the step the task
@@ -28,20 +34,35 @@ class TaskEnv(AstribotEnv):
     Args:
         task: a task name (e.g. "StoreCatFood") or a `TaskSpec`.
         reward_type: "dense" or "sparse".
+        fail_on_tip: whether a tip of the robot fails the running subtask.
         action_mode: "ee" (default for tasks) or "joint"; other keyword arguments as `AstribotEnv`.
     """
 
-    def __init__(self, task: str | TaskSpec, *, reward_type: str = "dense", action_mode: str = "ee", **kwargs: Any):
+    def __init__(
+        self,
+        task: str | TaskSpec,
+        *,
+        reward_type: str = "dense",
+        action_mode: str = "ee",
+        fail_on_tip: bool = False,
+        **kwargs: Any,
+    ):
         self.task = get_task(task) if isinstance(task, str) else task
         if reward_type not in REWARD_TYPES:
             raise ValueError(f"reward_type must be one of {REWARD_TYPES}, got {reward_type!r}")
         self.reward_type = reward_type
+        self.fail_on_tip = fail_on_tip
         kwargs.setdefault("init_keyframe", self.task.init_keyframe)
         super().__init__(self.task.scene, action_mode=action_mode, **kwargs)
-        self.ctx = TaskContext(self.model, self.data, self.robot)
+        self.ctx = TaskContext(self.model, self.data, self.robot, self.physics_log)
         self.tracker = SubtaskTracker(self.task.subtasks)
         self.max_episode_steps = round(self.task.episode_seconds * cv.CONTROL_HZ)
         self._steps = 0
+
+    def _load_model(self, scene_xml):
+        """The task scene with the physics-rate signals of its objects (`object_signals`)."""
+        bodies = object_bodies(load_model(scene_xml))
+        return load_model(scene_xml, sensors=object_sensors(bodies))
 
     @property
     def task_description(self) -> str:
@@ -61,6 +82,10 @@ class TaskEnv(AstribotEnv):
     def _evaluate(self) -> tuple[float, bool, bool]:
         self._steps += 1
         self.tracker.update(self.ctx)
+        if self.tip_monitor.tipped:
+            self.tracker.note_active("tipped")
+            if self.fail_on_tip:
+                self.tracker.fail_active("tipped")
         if self.reward_type == "dense":
             reward = self.tracker.progress(self.ctx)
         else:
@@ -73,6 +98,7 @@ class TaskEnv(AstribotEnv):
         info = super()._info()
         if hasattr(self, "tracker") and self.tracker.status:
             info["subtasks"] = dict(self.tracker.status)
+            info["conditions"] = {name: dict(flags) for name, flags in self.tracker.conditions.items()}
             info["subtask_index"] = self.tracker.active
             info["is_success"] = self.tracker.succeeded
         return info

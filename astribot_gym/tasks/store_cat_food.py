@@ -7,16 +7,22 @@ Task Description:
     the robot. The robot must bend down, pinch the pouch's two top seams with both grippers, carry it
     into the cabinet, let go, and swing the door shut.
 
-Randomizations:
+Randomizations (uniform; `RANGES`, world frame, the base starts at the origin):
     - pouch x in [0.52, 0.62] m, y in [-0.04, 0.04] m, yaw in [-0.15, 0.15] rad;
     - cabinet front face x in [1.20, 1.30] m, y in [-0.05, 0.05] m; door opening angle in [1.60, 1.85] rad;
     - robot base x, y in [-0.03, 0.03] m, yaw in [-0.05, 0.05] rad; posture: the `ready` keyframe.
 
-Success Conditions:
-    1. store: the pouch lies entirely inside the cabinet, released and at rest, for 0.5 s (40 s budget;
-       fails if it is dropped on the floor after being lifted).
-    2. close_door: the door is within 0.1 rad of closed for 0.5 s with the pouch still inside (20 s
-       budget; fails if the pouch leaves the cabinet).
+Success Conditions (`info["conditions"]` reports each flag):
+    1. store (40 s budget): the pouch was lifted above 0.15 m with both grippers holding it
+       (`lifted_with_both_arms`), lies entirely inside the cabinet (`inside`), released (`released`)
+       and at rest (`resting`), set down (`placed_gently`: after the release it never moved faster
+       than 0.5 m/s, judged at every physics step), all for 0.5 s. Fails if it is carried above
+       0.15 m, touching nothing but the robot, without both grippers on it (`carried_with_one_arm`), dropped on the floor after
+       being lifted (`dropped`), or dropped or tossed anywhere (`dropped_or_tossed`: faster than
+       0.5 m/s after a release).
+    2. close_door (20 s budget): the door is within 0.1 rad of closed (`door_closed`) for 0.5 s with
+       the pouch still inside (`inside`); fails if the pouch leaves the cabinet.
+    Either fails if the robot tips (`tipped`) or the budget runs out (`timed_out`).
 """
 
 from __future__ import annotations
@@ -39,16 +45,24 @@ SEAM_Y, SEAM_Z = 0.095, 0.095  # the seams' centre planes, from the pouch's cent
 CLOSED = 0.1
 
 
+#: The initial-state distribution: uniform ranges (m, rad), world frame, drawn in this order.
+RANGES = {
+    "base_x": (-0.03, 0.03), "base_y": (-0.03, 0.03), "base_yaw": (-0.05, 0.05),
+    "bag_yaw": (-0.15, 0.15), "bag_x": (0.52, 0.62), "bag_y": (-0.04, 0.04),
+    "cabinet_x": (1.2, 1.3), "cabinet_y": (-0.05, 0.05), "door": (1.6, 1.85),
+}
+
+
 def initialize(ctx: TaskContext, rng: np.random.Generator) -> None:
     d, m = ctx.data, ctx.model
-    d.qpos[ctx.robot.qpos_adr[:3]] = [rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.05, 0.05)]
+    draw = {name: rng.uniform(*bounds) for name, bounds in RANGES.items()}
+    d.qpos[ctx.robot.qpos_adr[:3]] = [draw["base_x"], draw["base_y"], draw["base_yaw"]]
     adr = m.jnt_qposadr[m.joint(BAG).id]
-    yaw = rng.uniform(-0.15, 0.15)
-    d.qpos[adr : adr + 7] = [rng.uniform(0.52, 0.62), rng.uniform(-0.04, 0.04), 0.07,
-                             np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+    yaw = draw["bag_yaw"]
+    d.qpos[adr : adr + 7] = [draw["bag_x"], draw["bag_y"], 0.07, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
     # the cabinet is a fixed body: place it through the model (the same for every step of the episode)
-    m.body_pos[m.body(CABINET).id] = [rng.uniform(1.2, 1.3), rng.uniform(-0.05, 0.05), 0.0]
-    d.qpos[m.jnt_qposadr[m.joint(DOOR).id]] = rng.uniform(1.6, 1.85)
+    m.body_pos[m.body(CABINET).id] = [draw["cabinet_x"], draw["cabinet_y"], 0.0]
+    d.qpos[m.jnt_qposadr[m.joint(DOOR).id]] = draw["door"]
 
 
 def _store_progress(ctx: TaskContext) -> float:
@@ -61,24 +75,44 @@ def _door_progress(ctx: TaskContext) -> float:
     return 1.0 - min(ctx.joint(DOOR) / 1.6, 1.0)
 
 
+#: Lift height (m, the pouch's frame; it stands at 0.07) and the fastest a set-down pouch may move (m/s).
+LIFT_HEIGHT, PLACE_SPEED = 0.15, 0.5
+
 inside = P.InsideRegion(BAG, INTERIOR)
+both_arms = P.Grasped(BAG, cv.ARMS)
+placement = P.Placement(BAG, speed=PLACE_SPEED)
+store = {
+    "both_arms": both_arms,
+    "lifted_with_both_arms": P.LiftedWhile(BAG, LIFT_HEIGHT, both_arms),
+    "carried_with_one_arm": P.CarriedWithout(BAG, LIFT_HEIGHT, P.HandsOn(BAG, cv.ARMS)),
+    "inside": inside,
+    "released": P.Released(BAG),
+    "resting": P.Resting(BAG),
+    "placed_gently": P.PlacedGently(placement),
+    "dropped": P.Dropped(BAG, LIFT_HEIGHT),
+    "dropped_or_tossed": P.DroppedOrTossed(placement),
+}
+door = {"door_closed": P.JointBelow(DOOR, CLOSED), "inside": inside}
 
 SUBTASKS = (
     Subtask(
         name="store",
         description="pick up the cat food and place it into the cabinet",
-        success=P.Sustained(P.All(inside, P.Released(BAG), P.Resting(BAG)), 0.5),
-        failure=P.Dropped(BAG),
+        success=P.Sustained(P.All(*(store[k] for k in ("lifted_with_both_arms", "inside", "released", "resting",
+                                                        "placed_gently"))), 0.5),
+        failure=P.Any(*(store[k] for k in ("carried_with_one_arm", "dropped", "dropped_or_tossed"))),
         time_budget=40.0,
         progress=_store_progress,
+        conditions=store,
     ),
     Subtask(
         name="close_door",
         description="close the cabinet door",
-        success=P.Sustained(P.All(P.JointBelow(DOOR, CLOSED), inside), 0.5),
+        success=P.Sustained(P.All(door["door_closed"], inside), 0.5),
         failure=P.Not(inside),
         time_budget=20.0,
         progress=_door_progress,
+        conditions=door,
     ),
 )
 
@@ -109,7 +143,7 @@ class StoreCatFoodExpert(Expert):
         s.look_at(s.ctx.pose_in_base(BAG)[0])
         yield from self.approach_bag(s)
         for _ in range(3):  # grasp, and retry if a seam was missed
-            yield from s.move(self.grasp_poses(s, offset=0.12, lift=0.1), speed=0.5, timeout=6.0,
+            yield from s.move(self.grasp_poses(s, offset=0.12, lift=0.1), speed=0.15, timeout=8.0,
                               settle=(0.01, 0.05))
             yield from s.move(self.grasp_poses(s, offset=0.0), speed=0.2, timeout=4.0, settle=(0.005, 0.05))
             yield from s.grip({"left": 1.0, "right": 1.0}, seconds=0.4)
@@ -165,7 +199,7 @@ class StoreCatFoodExpert(Expert):
                           timeout=2.0, settle=None)
         yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.5)
         back = {a: t + np.r_[-depth - 0.05, 0.0, 0.05, np.zeros(6)] for a, t in inside.items()}
-        yield from s.move(back, speed=0.25, timeout=5.0, settle=(0.03, 0.2))
+        yield from s.move(back, speed=0.15, timeout=6.0, settle=(0.03, 0.2))
 
     def close_door(self, s: Skills) -> Iterator[np.ndarray]:
         """Tuck the arms, step right, reach over the door's top edge to its outer face and sweep it shut
@@ -173,11 +207,11 @@ class StoreCatFoodExpert(Expert):
         clear = gripper_pose([0.3, 0.3, 0.75], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
         tucked = gripper_pose([0.2, -0.4, 0.75], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
         # bend at the hip, not the ankle, and turn the waist left: the lower torso stays clear of the door
-        yield from s.move({"left": clear, "right": tucked}, speed=0.5, timeout=4.0, settle=(0.03, 0.2),
-                          torso=np.array([0.0, 0.0, 0.5, 0.3]))
+        yield from s.move({"left": clear, "right": tucked}, speed=0.3, timeout=6.0, settle=(0.03, 0.2),
+                          torso=np.array([0.0, 0.0, 0.5, 0.3]), torso_speed=0.4)
         # stand right of the centre line
         yield from self.drive_to_cabinet(s, standoff=0.62, lateral=0.15)
-        yield from self.push_door(s, radius=0.35, down_to=-0.05)
+        yield from self.push_door(s, radius=0.35, down_to=0.03)
         yield from s.move({"left": clear}, speed=0.5, timeout=3.0, settle=None)
         yield from s.wait(1.5)
 
@@ -203,7 +237,7 @@ class StoreCatFoodExpert(Expert):
         yield from s.move({"left": push_pose(angle, 0.1, z_over)}, speed=0.5, timeout=4.0, settle=(0.02, 0.1))
         yield from s.move({"left": push_pose(angle, 0.1, z_push)}, speed=0.3, timeout=4.0, settle=(0.02, 0.1))
         while angle > down_to:
-            angle = min(angle, s.ctx.joint(DOOR) + 0.1) - 0.8 * cv.CONTROL_DT
+            angle = min(angle, s.ctx.joint(DOOR) + 0.05) - 0.3 * cv.CONTROL_DT
             yield s.action({"left": push_pose(max(angle, down_to), 0.03, z_push)})
         yield from s.wait(0.2)
         yield from s.move({"left": push_pose(down_to, 0.12, z_over)}, speed=0.4, timeout=3.0, settle=None)

@@ -8,20 +8,24 @@ import mujoco
 import numpy as np
 
 from astribot_gym import conventions as cv
+from astribot_gym.physics_log import PhysicsLog
 from astribot_gym.robot import S1
+from astribot_gym.tasks.object_signals import BASE_POSITION, sensor_name
 
 
 class TaskContext:
-    """The state of one task episode: model, data, robot index maps, and per-episode memory.
+    """The state of one task episode: model, data, robot index maps, the physics log, per-episode memory.
 
     `memory` is cleared at every reset; stateful predicates (e.g. "first floor contact after release")
-    keep what they observed there.
+    keep what they observed there. `samples` gives an object's physics-rate signals since the last
+    evaluation (see `object_signals`).
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, robot: S1):
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, robot: S1, log: PhysicsLog | None = None):
         self.model = model
         self.data = data
         self.robot = robot
+        self.log = log if log is not None else PhysicsLog(model, capacity=1)
         self.memory: dict[Any, Any] = {}
         self.floor = model.geom("floor").id
         robot_root = model.body("base").id
@@ -42,6 +46,20 @@ class TaskContext:
     def reset_contacts(self) -> None:
         """Forget the cached contact list (it is refreshed once per simulation time otherwise)."""
         self._contacts_at = -1.0
+
+    # ----------------------------------------------------------------------------- physics-rate signals
+    def samples(self, body: str, kind: str) -> np.ndarray:
+        """(k, dim) signal `kind` of object `body` (or of the base, for body "base" and kind "pos") at
+        every physics step since the last evaluation; the state now, as one sample, when none was
+        recorded (a state set by hand and forwarded)."""
+        name = BASE_POSITION if (body, kind) == ("base", "pos") else sensor_name(body, kind)
+        if len(self.log):
+            return self.log.sensor(name)
+        return self.data.sensor(name).data[None].copy()
+
+    def sample_times(self) -> np.ndarray:
+        """(k,) simulation times of `samples`."""
+        return self.log.times if len(self.log) else np.array([self.time])
 
     # ------------------------------------------------------------------------------------ kinematics
     @property
@@ -110,5 +128,8 @@ class TaskContext:
         """How many of `arm`'s two finger pads touch `body`."""
         return len(self._pads[arm] & self.geoms_touching(body))
 
+    def is_robot_geom(self, geom: int) -> bool:
+        return bool(self._robot_body[self.model.geom_bodyid[geom]])
+
     def robot_touching(self, body: str) -> bool:
-        return any(self._robot_body[self.model.geom_bodyid[g]] for g in self.geoms_touching(body))
+        return any(self.is_robot_geom(g) for g in self.geoms_touching(body))

@@ -4,16 +4,20 @@ Task Description:
     A 10 x 4 x 4 cm, 100 g toy block lies on the floor in front of the robot, to its right. The robot
     must bend down, pick it up, and throw it so that it lands more than 2 m from its base.
 
-Randomizations:
+Randomizations (uniform; `RANGES`):
     - toy position x in [0.50, 0.65] m, y in [-0.25, -0.05] m (world; the base starts at the origin),
       yaw in [-45, 45] deg;
     - robot base x, y in [-0.03, 0.03] m, yaw in [-0.1, 0.1] rad; posture: the `ready` keyframe.
 
-Success Conditions:
-    1. pick_up: the toy is held between both pads of a gripper, more than 0.25 m above the floor, for
-       0.2 s (15 s budget; fails if the toy is pushed more than 1.2 m from the base).
-    2. throw: after leaving the hand, the toy first touches the floor more than 2 m from the base
-       (10 s budget; fails if it lands within 2 m).
+Success Conditions (`info["conditions"]` reports each flag):
+    1. pick_up (15 s budget): the toy is held between both pads of a gripper (`held`) more than
+       0.25 m above the floor (`lifted`) for 0.2 s; fails if it is pushed more than 1.2 m from the
+       base (`out_of_reach`).
+    2. throw (10 s budget): after leaving the hand (`released`), the toy first touches the floor more
+       than 2 m from the base (`landed_beyond`); fails if that first contact is within 2 m
+       (`landed_within`). Release and first contact are judged at every physics step, and the
+       distance is taken at the step of the contact, not after the toy has slid or bounced on.
+    Either fails if the robot tips (`tipped`) or the budget runs out (`timed_out`).
 """
 
 from __future__ import annotations
@@ -36,14 +40,20 @@ THROW_DISTANCE = 2.0
 _landing = P.Landing(TOY)
 
 
+#: The initial-state distribution: uniform ranges (m, rad), world frame, drawn in this order.
+RANGES = {
+    "base_x": (-0.03, 0.03), "base_y": (-0.03, 0.03), "base_yaw": (-0.1, 0.1),
+    "toy_yaw": (-np.pi / 4, np.pi / 4), "toy_x": (0.5, 0.65), "toy_y": (-0.25, -0.05),
+}
+
+
 def initialize(ctx: TaskContext, rng: np.random.Generator) -> None:
     d, m = ctx.data, ctx.model
-    base = ctx.robot.qpos_adr[:3]
-    d.qpos[base] = [rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.1, 0.1)]
+    draw = {name: rng.uniform(*bounds) for name, bounds in RANGES.items()}
+    d.qpos[ctx.robot.qpos_adr[:3]] = [draw["base_x"], draw["base_y"], draw["base_yaw"]]
     adr = m.jnt_qposadr[m.joint(TOY).id]
-    yaw = rng.uniform(-np.pi / 4, np.pi / 4)
-    d.qpos[adr : adr + 7] = [rng.uniform(0.5, 0.65), rng.uniform(-0.25, -0.05), 0.02,
-                             np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+    yaw = draw["toy_yaw"]
+    d.qpos[adr : adr + 7] = [draw["toy_x"], draw["toy_y"], 0.02, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
 
 
 def _pick_progress(ctx: TaskContext) -> float:
@@ -56,23 +66,31 @@ def _throw_progress(ctx: TaskContext) -> float:
 
 
 held = P.Any(P.Grasped(TOY, ("left",)), P.Grasped(TOY, ("right",)))
+pick_up = {"held": held, "lifted": P.Lifted(TOY, 0.25), "out_of_reach": P.DistanceFromBase(TOY, minimum=1.2)}
+throw = {
+    "released": P.ReleasedInFlight(_landing),
+    "landed_beyond": P.LandedBeyond(_landing, THROW_DISTANCE),
+    "landed_within": P.LandedWithin(_landing, THROW_DISTANCE),
+}
 
 SUBTASKS = (
     Subtask(
         name="pick_up",
         description="pick up the toy off the ground",
-        success=P.Sustained(P.All(held, P.Lifted(TOY, 0.25)), 0.2),
-        failure=P.DistanceFromBase(TOY, minimum=1.2),
+        success=P.Sustained(P.All(held, pick_up["lifted"]), 0.2),
+        failure=pick_up["out_of_reach"],
         time_budget=15.0,
         progress=_pick_progress,
+        conditions=pick_up,
     ),
     Subtask(
         name="throw",
         description="throw the toy far away (>2m)",
-        success=P.LandedBeyond(_landing, THROW_DISTANCE),
-        failure=P.LandedWithin(_landing, THROW_DISTANCE),
+        success=throw["landed_beyond"],
+        failure=throw["landed_within"],
         time_budget=10.0,
         progress=_throw_progress,
+        conditions=throw,
     ),
 )
 
@@ -103,22 +121,30 @@ class ThrowToyExpert(Expert):
 
     def spin_throw(self, s: Skills) -> Iterator[np.ndarray]:
         """Wind up turned right with the hand held out to the side, then spin left with the base (yaw)
-        and the waist (torso_4) together, raising the hand, and release at the peak tangential speed."""
-        def hand(theta: float, lift: float) -> np.ndarray:
+        and the waist (torso_4) together, raising the hand, and release at the peak tangential speed. The
+        left hand is held out the other way, so the two arms' centrifugal pulls cancel and the wheels stay
+        loaded (`TipMonitor`)."""
+        def hand(theta: float, lift: float, side: float = 1.0) -> np.ndarray:
             c, si = np.cos(theta), np.sin(theta)
             rot = np.array([[c, -si, 0.0], [si, c, 0.0], [0.0, 0.0, 1.0]])
-            return gripper_pose(rot @ (HAND_OUT + [0.0, 0.0, lift]), rot @ [0.0, -1.0, 0.0], rot @ [1.0, 0.0, 0.0])
+            mirror = np.array([1.0, side, 1.0])
+            return gripper_pose(rot @ (mirror * HAND_OUT + [0.0, 0.0, lift]), rot @ [0.0, -side, 0.0],
+                                rot @ [1.0, 0.0, 0.0])
+
+        def hands(theta: float, lift: float) -> dict[str, np.ndarray]:
+            return {"right": hand(theta, lift), "left": hand(theta, 0.0, side=-1.0)}
 
         wind_up = -1.2 + s.jitter(0.05)
         s.look_at([1.5, 0.0, 0.6])
-        yield from s.move({"right": hand(wind_up, 0.0)}, speed=0.8, torso=np.array([0.0, 0.0, 0.0, wind_up]),
-                          torso_speed=1.0, timeout=4.0, settle=(0.02, 0.1))
+        yield from s.move(hands(wind_up, 0.0), speed=0.5, torso=np.array([0.0, 0.0, 0.0, wind_up]),
+                          torso_speed=0.6, timeout=5.0, settle=(0.02, 0.1))
         yield from s.wait(0.2)
-        s.base_velocity = np.array([0.0, 0.0, 2.0])  # the base ramps to 2 rad/s in 0.5 s
-        yield from s.wait(0.3)
+        for k in range(1, 17):  # the base spins up to 2 rad/s over 0.8 s
+            s.base_velocity = np.array([0.0, 0.0, 2.0 * k / 16])
+            yield s.action()
         # the waist and the hand target turn together on a time-optimal profile
         theta, rate, dt = wind_up, 0.0, cv.CONTROL_DT
-        accel, top = 12.0, 2.9
+        accel, top = 4.0, 2.9
         release = 0.0 + s.jitter(0.05)
         while theta < 1.3:
             rate = min(top, rate + accel * dt) if theta < release else max(0.5, rate - accel * dt)
@@ -127,9 +153,14 @@ class ThrowToyExpert(Expert):
             if theta >= release:
                 s.grippers[1] = 0.0
             lift = 0.5 * np.clip((theta - (release - 0.8)) / 0.8, 0.0, 1.0)
-            yield s.action({"right": hand(theta, lift)}, np.array([0.0, 0.0, 0.0, step]))
-        s.base_velocity = np.zeros(3)
-        yield from s.wait(1.5)
+            yield s.action(hands(theta, lift), np.array([0.0, 0.0, 0.0, step]))
+        # bring the hand in, then let the base spin down gently (a hard stop with the arm out tips the robot)
+        yield from s.move({"right": gripper_pose([0.35, -0.35, 0.9], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])},
+                          speed=0.6, settle=None, timeout=1.0)
+        while s.base_velocity[2] > 0.0:
+            s.base_velocity = np.array([0.0, 0.0, max(0.0, s.base_velocity[2] - 1.5 * cv.CONTROL_DT)])
+            yield s.action()
+        yield from s.wait(1.0)
 
 
 #: The throwing hand's position relative to the waist's heading: out to the right, slightly forward.

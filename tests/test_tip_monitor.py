@@ -1,0 +1,52 @@
+"""The tip-over monitor: wheel loads from the ground wrench, and a pivot that only sustained deficits lift."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import astribot_gym  # noqa: F401
+from astribot_gym.tip_monitor import WHEEL_HALF_EXTENTS, wheel_loads
+
+
+def test_wheel_loads_are_zero_exactly_when_the_zmp_reaches_the_footprint_edge():
+    a, b = WHEEL_HALF_EXTENTS
+    weight = 900.0
+    force = np.array([0.0, 0.0, weight])
+    for zmp, load in [((0.0, 0.0), weight / 4), ((a, 0.0), 0.0), ((0.0, -b), 0.0), ((a / 2, b / 2), weight / 8),
+                      ((1.2 * a, 0.0), -0.05 * weight)]:
+        torque = np.array([zmp[1] * weight, -zmp[0] * weight, 0.0])  # M_x = y F_z, M_y = -x F_z
+        assert wheel_loads(force, torque) == pytest.approx(load)
+
+
+def test_standing_robot_carries_its_weight_on_four_loaded_wheels():
+    env = gym.make("Astribot/S1Empty-v0", cameras=()).unwrapped
+    _, info = env.reset(seed=0)
+    for _ in range(10):
+        _, _, _, _, info = env.step(env.hold_action())
+    force = env.data.sensor("ground_force").data
+    assert force[2] == pytest.approx(env.model.body_subtreemass[env.model.body("base").id] * 9.81, rel=0.01)
+    assert not info["tipped"] and info["min_wheel_load"] > 150.0 and info["wheel_lift"] == 0.0
+
+
+def drive_and_stop(speed: float) -> dict:
+    """Lean forward slowly, drive forward at `speed`, stop (the base brakes at its 2 m/s^2 ramp)."""
+    env = gym.make("Astribot/S1Empty-v0", cameras=(), action_mode="joint").unwrapped
+    env.reset(seed=0)
+    action = env.hold_action()
+    for k in range(1, 61):
+        action[3:7] = np.array([0.4, 0.0, 0.4, 0.0]) * k / 60
+        _, _, _, _, info = env.step(action)
+    assert not info["tipped"]
+    for command, steps in ((speed, 40), (0.0, 30)):
+        action[0] = command
+        for _ in range(steps):
+            _, _, _, _, info = env.step(action)
+    return info
+
+
+def test_a_hard_stop_while_bent_over_tips_and_a_gentle_one_does_not():
+    violent, gentle = drive_and_stop(2.0), drive_and_stop(0.3)
+    assert violent["tipped"]
+    assert not gentle["tipped"]
