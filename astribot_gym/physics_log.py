@@ -9,9 +9,9 @@ import numpy as np
 class PhysicsLog:
     """The model's sensor values (`sensordata`) at every physics step, from the last `clear` on.
 
-    `mj_step` computes the sensors of the state it starts from, so after each step `record` stores the
+    `mj_step` computes the sensors of the state it starts from, so after each step `step` stores the
     readings of the state at `data.time - timestep`: every physics state is recorded exactly once.
-    Costs a copy of `nsensordata` floats per 2 ms step (the env's stepping loop calls it), so a task's
+    Costs a copy of `nsensordata` floats per 2 ms step (`step` is the env's stepping loop), so a task's
     events (first contact, release, landing point) can be found at the physics step they happened,
     while verdicts are reported at the 20 Hz env step.
 
@@ -20,25 +20,40 @@ class PhysicsLog:
     """
 
     def __init__(self, model: mujoco.MjModel, capacity: int = 5000):
+        if capacity < 2:
+            raise ValueError(f"capacity must be at least 2 steps, got {capacity}")
         self.model = model
         self.capacity = capacity
+        self._dt = float(model.opt.timestep)
         self._values = np.zeros((capacity, model.nsensordata))
         self._times = np.zeros(capacity)
         self._count = 0
+        self._columns: dict[str, slice] = {}
 
     def clear(self) -> None:
         self._count = 0
 
-    def record(self, data: mujoco.MjData) -> None:
-        """Store the sensors of the step `mj_step` just took."""
-        if self._count == self.capacity:  # nobody is reading: keep the newer half
-            half = self.capacity // 2
-            self._values[:half] = self._values[self.capacity - half :]
-            self._times[:half] = self._times[self.capacity - half :]
-            self._count = half
-        self._values[self._count] = data.sensordata
-        self._times[self._count] = data.time - self.model.opt.timestep
-        self._count += 1
+    def step(self, data: mujoco.MjData, physics_steps: int) -> None:
+        """`mj_step` `physics_steps` times, recording the sensors of every step (the env's stepping loop)."""
+        while physics_steps > 0:
+            n = min(physics_steps, self.capacity // 2)
+            if self._count + n > self.capacity:  # nobody is reading: keep the newer half
+                keep = self.capacity // 2
+                self._values[:keep] = self._values[self._count - keep : self._count]
+                self._times[:keep] = self._times[self._count - keep : self._count]
+                self._count = keep
+            self._step(data, n)
+            physics_steps -= n
+
+    def _step(self, data: mujoco.MjData, physics_steps: int) -> None:
+        model, values, times, sensordata, dt = self.model, self._values, self._times, data.sensordata, self._dt
+        count = self._count
+        for _ in range(physics_steps):
+            mujoco.mj_step(model, data)
+            values[count] = sensordata
+            times[count] = data.time - dt
+            count += 1
+        self._count = count
 
     def __len__(self) -> int:
         return self._count
@@ -50,6 +65,8 @@ class PhysicsLog:
 
     def sensor(self, name: str) -> np.ndarray:
         """(k, dim) readings of sensor `name` at each recorded step."""
-        sensor = self.model.sensor(name)
-        adr, dim = int(sensor.adr[0]), int(sensor.dim[0])
-        return self._values[: self._count, adr : adr + dim]
+        columns = self._columns.get(name)
+        if columns is None:
+            sensor = self.model.sensor(name)
+            columns = self._columns[name] = slice(int(sensor.adr[0]), int(sensor.adr[0] + sensor.dim[0]))
+        return self._values[: self._count, columns]

@@ -85,12 +85,13 @@ class TipMonitor:
         if len(log) == 0:
             return
         force, torque = log.sensor("ground_force"), log.sensor("ground_torque")
-        self.min_wheel_load = float(wheel_loads(force, torque).min())
-        moment = np.column_stack([torque[:, 0], -torque[:, 1]])  # needed about x and y (N m)
-        capacity = np.maximum(force[:, 2:3], 0.0) * self._levers  # what the floor can hold level
-        if not self._angle.any() and np.all(np.abs(moment) <= capacity):
+        loads = wheel_loads(force, torque)
+        self.min_wheel_load = float(loads.min())
+        if self.min_wheel_load >= 0.0 and not self._angle.any():
             self.wheel_lift = 0.0
             return  # on all four wheels throughout
+        moment = np.column_stack([torque[:, 0], -torque[:, 1]])  # needed about x and y (N m)
+        capacity = np.maximum(force[:, 2:3], 0.0) * self._levers  # what the floor can hold level
         lift = 0.0
         for i in range(len(moment)):
             pivot = np.where(self._angle > 0, capacity[i], np.where(self._angle < 0, -capacity[i], 0.0))
@@ -100,7 +101,7 @@ class TipMonitor:
             landed = (self._angle != 0) & (np.sign(angle) != np.sign(self._angle))
             angle[landed] = rate[landed] = 0.0
             self._angle, self._rate = angle, rate
-            lift = max(lift, float(np.max(2.0 * self._levers[::-1] * np.abs(angle))))
+            lift = max(lift, float(np.max(2.0 * self._levers * np.abs(angle))))  # the far wheels rise
             if lift > self.lift and not self.tipped:
                 self.tipped, self.tipped_at = True, float(log.times[i])
         self.wheel_lift = lift

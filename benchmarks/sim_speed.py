@@ -4,6 +4,7 @@ Measures, in one process on one core:
 - env steps/s without rendering (joint mode, a moving whole-body trajectory) and the real-time factor;
 - a bare `mj_step` loop replaying the same controls on the same model, and the env's overhead over it
   (the env also records every physics step's sensors and runs the tip monitor);
+- what the tip monitor's ground-wrench sensors cost the bare loop (the same model without them);
 - env steps/s in the end-effector mode (whole-body IK at 100 Hz inside each step, hands circling);
 - render frames/s of one 224x224 camera, and the rate of full 3-camera observations.
 Each figure is the median of several interleaved trials. Prints a table and writes JSON.
@@ -27,6 +28,7 @@ import numpy as np
 import astribot_gym  # noqa: F401
 from astribot_gym import conventions as cv
 from astribot_gym.rendering import CameraRenderer
+from astribot_gym.robot import SCENE_XML
 
 GOALS = {"real_time_factor_min": 50.0, "overhead_max": 0.15, "observation_hz_min": 30.0}
 
@@ -82,6 +84,14 @@ def time_bare(model: mujoco.MjModel, ctrls: np.ndarray, substeps: int) -> float:
     return time.perf_counter() - start
 
 
+def without_sensors(scene: Path) -> mujoco.MjModel:
+    """The scene with every sensor removed (for the sensors' cost)."""
+    spec = mujoco.MjSpec.from_file(str(scene))
+    for sensor in list(spec.sensors):
+        spec.delete(sensor)
+    return spec.compile()
+
+
 def time_render(renderer: CameraRenderer, data: mujoco.MjData, frames: int) -> float:
     renderer.render(data)  # warm-up
     start = time.perf_counter()
@@ -105,11 +115,13 @@ def main() -> None:
     actions = moving_actions(env, args.steps)
     sim_seconds = args.steps / cv.CONTROL_HZ
 
-    env_times, bare_times = [], []
+    plain = without_sensors(SCENE_XML)
+    env_times, bare_times, plain_times = [], [], []
     for _ in range(args.trials):
         seconds, ctrls = time_env(env, actions)
         env_times.append(seconds)
         bare_times.append(time_bare(model, ctrls, substeps))
+        plain_times.append(time_bare(plain, ctrls, substeps))
     env.close()
 
     data = mujoco.MjData(model)
@@ -138,6 +150,7 @@ def main() -> None:
         "real_time_factor": sim_seconds / env_s,
         "bare_real_time_factor": sim_seconds / bare_s,
         "env_overhead_over_bare": float(np.median(overheads)),
+        "sensor_cost_over_bare_without_sensors": float(np.median([b / p - 1.0 for b, p in zip(bare_times, plain_times)])),
         "ee_env_steps_per_s": len(ee_stream) / ee_s,
         "ee_real_time_factor": len(ee_stream) / cv.CONTROL_HZ / ee_s,
         "render_fps_per_224_camera": args.frames / float(np.median(one_times)),
@@ -160,6 +173,7 @@ def main() -> None:
         ("real-time factor (env)", f"{results['real_time_factor']:.1f}x", f">= {GOALS['real_time_factor_min']:.0f}x"),
         ("real-time factor (bare mj_step)", f"{results['bare_real_time_factor']:.1f}x", ""),
         ("env overhead over bare", f"{100 * results['env_overhead_over_bare']:.1f} %", f"<= {100 * GOALS['overhead_max']:.0f} %"),
+        ("ground-wrench sensors' cost (bare loop)", f"{100 * results['sensor_cost_over_bare_without_sensors']:.1f} %", ""),
         ("EE-mode env steps/s (no rendering)", f"{results['ee_env_steps_per_s']:.0f}", ""),
         ("real-time factor (EE mode)", f"{results['ee_real_time_factor']:.1f}x", ""),
         ("render fps, one 224x224 camera", f"{results['render_fps_per_224_camera']:.1f}", ""),

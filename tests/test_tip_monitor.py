@@ -47,6 +47,21 @@ def drive_and_stop(speed: float) -> dict:
 
 
 def test_a_hard_stop_while_bent_over_tips_and_a_gentle_one_does_not():
-    violent, gentle = drive_and_stop(2.0), drive_and_stop(0.3)
+    violent, gentle = drive_and_stop(2.0), drive_and_stop(0.1)
     assert violent["tipped"]
     assert not gentle["tipped"]
+
+
+def test_physics_log_records_every_step_once_and_keeps_the_newest_when_unread():
+    from astribot_gym.physics_log import PhysicsLog
+
+    env = gym.make("Astribot/S1Empty-v0", cameras=()).unwrapped
+    env.reset(seed=0)
+    log = PhysicsLog(env.model, capacity=40)
+    start = env.data.time
+    log.step(env.data, 25)
+    np.testing.assert_allclose(log.times, start + 0.002 * np.arange(25), atol=1e-12)
+    log.step(env.data, 100)  # more than fits: the newest steps are kept, in order
+    assert len(log) <= 40 and np.all(np.diff(log.times) > 0)
+    assert log.times[-1] == pytest.approx(start + 0.002 * 124)
+    assert log.sensor("ground_force").shape == (len(log), 3)

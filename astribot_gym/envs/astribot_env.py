@@ -219,10 +219,7 @@ class AstribotEnv(gym.Env):
         return out.copy()
 
     def _advance(self, physics_steps: int) -> None:
-        model, data, log = self.model, self.data, self.physics_log
-        for _ in range(physics_steps):
-            mujoco.mj_step(model, data)
-            log.record(data)
+        self.physics_log.step(self.data, physics_steps)
 
     def _observation(self) -> dict[str, Any]:
         obs: dict[str, Any] = {"agent_pos": self.state_vector().astype(np.float32)}

@@ -25,7 +25,7 @@ class TaskContext:
         self.model = model
         self.data = data
         self.robot = robot
-        self.log = log if log is not None else PhysicsLog(model, capacity=1)
+        self.log = log if log is not None else PhysicsLog(model, capacity=2)
         self.memory: dict[Any, Any] = {}
         self.floor = model.geom("floor").id
         robot_root = model.body("base").id

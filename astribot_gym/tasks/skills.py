@@ -93,7 +93,8 @@ class Skills:
         ramp: float = RAMP_SECONDS,
     ) -> Iterator[np.ndarray]:
         """Move the arm targets to `goals` (base frame) at up to `speed` (m/s) / `angular_speed` (rad/s),
-        and the torso toward the posture `torso` at up to `torso_speed` (rad/s). Ends once the targets
+        and the torso toward the posture `torso` along a straight line in joint space, its fastest joint
+        at up to `torso_speed` (rad/s). Ends once the targets
         are there and, unless `settle` is None, the hands track them within (m, rad).
 
         Every component follows one trapezoidal profile: the fraction f of full speed rises and falls
@@ -116,9 +117,10 @@ class Skills:
                                            fraction * angular_speed * dt)
                     for arm, goal in goals.items()}
             delta = None
-            if torso is not None:
+            if torso is not None:  # a straight line in joint space: every torso joint arrives together
+                remaining = np.asarray(torso) - self.controller.torso_target
                 reach = fraction * torso_speed * dt
-                delta = np.clip(np.asarray(torso) - self.controller.torso_target, -reach, reach)
+                delta = remaining * min(1.0, reach / max(float(np.max(np.abs(remaining))), 1e-12))
             yield self.action(step, delta)
             there = all(pm.pose_error(self.target(arm), goal) < (1e-4, 1e-3) for arm, goal in goals.items())
             torso_there = torso is None or np.allclose(self.controller.torso_target, torso, atol=1e-3)

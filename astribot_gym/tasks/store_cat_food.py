@@ -190,11 +190,11 @@ class StoreCatFoodExpert(Expert):
         # lower the pouch to just above the cabinet floor level, then slide it in, then set it down
         goal_bottom = floor_z + 0.285
         down = goal_bottom + 0.07 - bag_p[2]
-        depth = cabinet[0] + 0.13 - bag_p[0]
+        depth = cabinet[0] + 0.10 - bag_p[0]  # its near face 4 cm inside: the forearms stay clear of the top
         lowered = {a: t + np.r_[0.0, 0.0, down + 0.02, np.zeros(6)] for a, t in targets.items()}
-        yield from s.move(lowered, speed=0.2, timeout=4.0, settle=(0.02, 0.1))
+        yield from s.move(lowered, speed=0.12, timeout=6.0, settle=(0.02, 0.1))
         inside = {a: t + np.r_[depth, 0.0, 0.0, np.zeros(6)] for a, t in lowered.items()}
-        yield from s.move(inside, speed=0.2, timeout=5.0, settle=(0.02, 0.1))
+        yield from s.move(inside, speed=0.15, timeout=6.0, settle=(0.02, 0.1))
         yield from s.move({a: t + np.r_[0.0, 0.0, -0.02, np.zeros(6)] for a, t in inside.items()}, speed=0.1,
                           timeout=2.0, settle=None)
         yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.5)
@@ -211,7 +211,7 @@ class StoreCatFoodExpert(Expert):
                           torso=np.array([0.0, 0.0, 0.5, 0.3]), torso_speed=0.4)
         # stand right of the centre line
         yield from self.drive_to_cabinet(s, standoff=0.62, lateral=0.15)
-        yield from self.push_door(s, radius=0.35, down_to=0.03)
+        yield from self.push_door(s, radius=0.35, down_to=0.06)
         yield from s.move({"left": clear}, speed=0.5, timeout=3.0, settle=None)
         yield from s.wait(1.5)
 
@@ -239,8 +239,9 @@ class StoreCatFoodExpert(Expert):
         while angle > down_to:
             angle = min(angle, s.ctx.joint(DOOR) + 0.05) - 0.3 * cv.CONTROL_DT
             yield s.action({"left": push_pose(max(angle, down_to), 0.03, z_push)})
-        yield from s.wait(0.2)
-        yield from s.move({"left": push_pose(down_to, 0.12, z_over)}, speed=0.4, timeout=3.0, settle=None)
+        # back away from the door's face first, then up: never lean on the shut door
+        yield from s.move({"left": push_pose(down_to, 0.12, z_push)}, speed=0.3, timeout=3.0, settle=None)
+        yield from s.move({"left": push_pose(down_to, 0.12, z_over)}, speed=0.3, timeout=3.0, settle=None)
 
 
 TASK = TaskSpec(

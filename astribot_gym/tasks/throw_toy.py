@@ -121,9 +121,9 @@ class ThrowToyExpert(Expert):
 
     def spin_throw(self, s: Skills) -> Iterator[np.ndarray]:
         """Wind up turned right with the hand held out to the side, then spin left with the base (yaw)
-        and the waist (torso_4) together, raising the hand, and release at the peak tangential speed. The
-        left hand is held out the other way, so the two arms' centrifugal pulls cancel and the wheels stay
-        loaded (`TipMonitor`)."""
+        and the waist (torso_4) together, raising the hands, and release at the peak tangential speed. The
+        left hand is held out the other way, so the two arms' sideways centrifugal pulls cancel
+        (`TipMonitor`)."""
         def hand(theta: float, lift: float, side: float = 1.0) -> np.ndarray:
             c, si = np.cos(theta), np.sin(theta)
             rot = np.array([[c, -si, 0.0], [si, c, 0.0], [0.0, 0.0, 1.0]])
@@ -132,12 +132,12 @@ class ThrowToyExpert(Expert):
                                 rot @ [1.0, 0.0, 0.0])
 
         def hands(theta: float, lift: float) -> dict[str, np.ndarray]:
-            return {"right": hand(theta, lift), "left": hand(theta, 0.0, side=-1.0)}
+            return {"right": hand(theta, lift), "left": hand(theta, lift, side=-1.0)}
 
         wind_up = -1.2 + s.jitter(0.05)
         s.look_at([1.5, 0.0, 0.6])
-        yield from s.move(hands(wind_up, 0.0), speed=0.5, torso=np.array([0.0, 0.0, 0.0, wind_up]),
-                          torso_speed=0.6, timeout=5.0, settle=(0.02, 0.1))
+        yield from s.move(hands(wind_up, 0.0), speed=0.3, torso=np.array([0.0, 0.0, 0.0, wind_up]),
+                          torso_speed=0.4, timeout=8.0, settle=(0.02, 0.1), ramp=1.0)
         yield from s.wait(0.2)
         for k in range(1, 17):  # the base spins up to 2 rad/s over 0.8 s
             s.base_velocity = np.array([0.0, 0.0, 2.0 * k / 16])
@@ -158,7 +158,7 @@ class ThrowToyExpert(Expert):
         yield from s.move({"right": gripper_pose([0.35, -0.35, 0.9], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])},
                           speed=0.6, settle=None, timeout=1.0)
         while s.base_velocity[2] > 0.0:
-            s.base_velocity = np.array([0.0, 0.0, max(0.0, s.base_velocity[2] - 1.5 * cv.CONTROL_DT)])
+            s.base_velocity = np.array([0.0, 0.0, max(0.0, s.base_velocity[2] - 1.0 * cv.CONTROL_DT)])
             yield s.action()
         yield from s.wait(1.0)
 

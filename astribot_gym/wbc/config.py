@@ -36,7 +36,9 @@ class WholeBodyIKConfig:
             collision_rate * (distance - collision_min_distance). mink bounds a solve's displacement by
             gain * gap / dt, so the gain passed to it is collision_rate / rate_hz**2 (a closing of
             collision_rate / rate_hz of the gap per solve).
-        com_margin: distance kept between the COM projection and the support polygon's edges (m).
+        com_margin: distance kept between the COM projection and the support polygon's edges (m): room
+            for the zero-moment point, which leads the COM by (h / g) times its deceleration when the
+            limit brakes it (measured with `TipMonitor`: at 5 cm the scripted experts lifted wheels).
         braking_weight: cost of exceeding the acceleration limit (per rad of displacement, squared)
             when a safety limit needs more deceleration than it allows.
         com_rate: how fast (1/s) the COM may approach the shrunk polygon's edge, like collision_rate.
@@ -60,8 +62,8 @@ class WholeBodyIKConfig:
     collision_guard_distance: float = 0.025
     collision_rate: float = 20.0
     braking_weight: float = 1e4
-    com_margin: float = 0.05
-    com_rate: float = 3.0
+    com_margin: float = 0.08
+    com_rate: float = 2.0
 
     def acceleration_time(self, dof: str) -> float:
         """The acceleration time (s) that applies to DoF `dof`."""
