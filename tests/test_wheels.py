@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -50,7 +51,13 @@ print("ok")
 
 
 def build_wheel(project: Path, out: Path) -> Path:
-    subprocess.run([sys.executable, "-m", "pip", "wheel", str(project), "--no-deps", "--no-build-isolation", "-q",
+    """Build from a clean copy of the project's sources (an in-place build would reuse, and ship,
+    whatever a previous build left in its build/ folder)."""
+    source = out / "source"
+    shutil.copytree(project, source, ignore=shutil.ignore_patterns(
+        ".venv", ".git", "build", "dist", "outputs", "*.egg-info", "__pycache__", "lerobot_duocore", "tests",
+        "benchmarks", "scripts"))
+    subprocess.run([sys.executable, "-m", "pip", "wheel", str(source), "--no-deps", "--no-build-isolation", "-q",
                     "-w", str(out)], check=True, capture_output=True, timeout=600)
     (wheel,) = out.glob("*.whl")
     return wheel
