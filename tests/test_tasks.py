@@ -215,24 +215,29 @@ def test_door_open_and_closed(cat_food):
     assert not closed(env.ctx)
 
 
-@pytest.mark.parametrize("distance, beyond", [(1.9, False), (2.1, True)])
-def test_toy_landing_distance(distance, beyond):
-    env = gym.make("Astribot/ThrowToy-v0", cameras=()).unwrapped
-    env.reset(seed=0)
-    m, d, ctx = env.model, env.data, env.ctx
-    landing = P.Landing("toy")
-    far, near = P.LandedBeyond(landing, 2.0), P.LandedWithin(landing, 2.0)
-    # held: the toy between the right gripper's pads, high above the floor
+def _hold_toy_in_right_gripper(env) -> None:
+    """The toy between the right gripper's pads (fingers closed on it), where the hand is."""
+    import mujoco
+
+    m, d = env.model, env.data
     ee = d.site_xpos[env.robot.ee_site_ids["right"]].copy()
     jaw = d.site_xmat[env.robot.ee_site_ids["right"]].reshape(3, 3)[:, 0]
     quat = np.zeros(4)
-    import mujoco
-
     mujoco.mju_mat2Quat(quat, np.column_stack([jaw, np.cross([0, 0, 1.0], jaw), [0, 0, 1.0]]).ravel())
     _set_free(env, "toy", ee, quat)
     for finger in ("gripper_right_l", "gripper_right_r"):
         d.qpos[m.jnt_qposadr[m.joint(finger).id]] = 0.0475 - 0.0195
     _forward(env)
+
+
+@pytest.mark.parametrize("distance, beyond", [(1.9, False), (2.1, True)])
+def test_toy_landing_distance(distance, beyond):
+    env = gym.make("Astribot/ThrowToy-v0", cameras=()).unwrapped
+    env.reset(seed=0)
+    ctx = env.ctx
+    landing = P.Landing("toy")
+    far, near = P.LandedBeyond(landing, 2.0), P.LandedWithin(landing, 2.0)
+    _hold_toy_in_right_gripper(env)  # held high above the floor
     assert P.Grasped("toy", ("right",))(ctx)
     assert landing.landing_distance(ctx) is None
     # released in mid air
@@ -248,20 +253,6 @@ def test_toy_landing_distance(distance, beyond):
     _set_free(env, "toy", [base[0] + 5.0, base[1], 0.0195])
     _forward(env)
     assert far(ctx) is beyond
-
-
-def _hold_toy_in_right_gripper(env) -> None:
-    import mujoco
-
-    m, d = env.model, env.data
-    ee = d.site_xpos[env.robot.ee_site_ids["right"]].copy()
-    jaw = d.site_xmat[env.robot.ee_site_ids["right"]].reshape(3, 3)[:, 0]
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, np.column_stack([jaw, np.cross([0, 0, 1.0], jaw), [0, 0, 1.0]]).ravel())
-    _set_free(env, "toy", ee, quat)
-    for finger in ("gripper_right_l", "gripper_right_r"):
-        d.qpos[m.jnt_qposadr[m.joint(finger).id]] = 0.0475 - 0.0195
-    _forward(env)
 
 
 def test_a_toy_landing_at_1_95_m_that_slides_past_2_m_is_a_short_throw():
