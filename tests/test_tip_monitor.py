@@ -30,9 +30,9 @@ def test_standing_robot_carries_its_weight_on_four_loaded_wheels():
     assert not info["tipped"] and info["min_wheel_load"] > 150.0 and info["wheel_lift"] == 0.0
 
 
-def drive_and_stop(speed: float) -> dict:
+def drive_and_stop(speed: float, env_id: str = "Astribot/S1Empty-v0", **kwargs) -> dict:
     """Lean forward slowly, drive forward at `speed`, stop (the base brakes at its 2 m/s^2 ramp)."""
-    env = gym.make("Astribot/S1Empty-v0", cameras=(), action_mode="joint").unwrapped
+    env = gym.make(env_id, cameras=(), action_mode="joint", **kwargs).unwrapped
     env.reset(seed=0)
     action = env.hold_action()
     for k in range(1, 61):
@@ -42,7 +42,9 @@ def drive_and_stop(speed: float) -> dict:
     for command, steps in ((speed, 40), (0.0, 30)):
         action[0] = command
         for _ in range(steps):
-            _, _, _, _, info = env.step(action)
+            _, _, terminated, _, info = env.step(action)
+            if terminated:
+                return info
     return info
 
 
@@ -65,3 +67,10 @@ def test_physics_log_records_every_step_once_and_keeps_the_newest_when_unread():
     assert len(log) <= 40 and np.all(np.diff(log.times) > 0)
     assert log.times[-1] == pytest.approx(start + 0.002 * 124)
     assert log.sensor("ground_force").shape == (len(log), 3)
+
+
+def test_a_tip_is_noted_in_the_running_subtask_and_fails_it_when_asked():
+    noted = drive_and_stop(2.0, "Astribot/ThrowToy-v0")
+    assert noted["tipped"] and noted["conditions"]["pick_up"]["tipped"] and noted["subtasks"]["pick_up"] == "pending"
+    failed = drive_and_stop(2.0, "Astribot/ThrowToy-v0", fail_on_tip=True)
+    assert failed["subtasks"]["pick_up"] == "failed" and failed["conditions"]["pick_up"]["tipped"]
