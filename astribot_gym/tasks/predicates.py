@@ -210,6 +210,11 @@ class Landing:
         state["distance"] = float(np.linalg.norm((position[i] - ctx.samples("base", "pos")[i])[:2]))
         return state["distance"]
 
+    def release_time(self, ctx: TaskContext) -> float | None:
+        """When the body left the hand after the throw was armed (None until then)."""
+        self.landing_distance(ctx)
+        return ctx.memory[self]["released"]
+
 
 @dataclass(frozen=True)
 class ReleasedInFlight:
@@ -218,8 +223,7 @@ class ReleasedInFlight:
     landing: Landing
 
     def __call__(self, ctx: TaskContext) -> bool:
-        self.landing.landing_distance(ctx)
-        return ctx.memory[self.landing]["released"] is not None
+        return self.landing.release_time(ctx) is not None
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ bounded speed and ends when they are reached (and, when asked, tracked).
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 
 import numpy as np
 
@@ -146,6 +146,21 @@ class Skills:
         d = np.asarray(point) - neck
         low, high = self.env.robot.servo_low[4:6], self.env.robot.servo_high[4:6]
         self.head = np.clip([np.arctan2(d[1], d[0]), np.arctan2(-d[2], np.hypot(d[0], d[1]))], low, high)
+
+    def approach(
+        self, error: Callable[[], np.ndarray], max_speed: float, steps: int, settle: float
+    ) -> Iterator[np.ndarray]:
+        """Drive the base until `error()` (the planar offset (x, y) of where it should be, in the base
+        frame) is within 1 cm: velocity 1.5 /s times the offset, clipped to `max_speed` per axis, at
+        most `steps` control steps; then stop and wait `settle` seconds."""
+        for _ in range(steps):
+            offset = np.append(error(), 0.0)
+            if np.linalg.norm(offset[:2]) < 0.01:
+                break
+            self.base_velocity = np.clip(1.5 * offset, -max_speed, max_speed)
+            yield self.action()
+        self.base_velocity = np.zeros(3)
+        yield from self.wait(settle)
 
     def drive(self, velocity: np.ndarray, seconds: float) -> Iterator[np.ndarray]:
         """Drive the base at a base-frame velocity (vx, vy, wz) for `seconds`, then stop."""

@@ -159,28 +159,15 @@ class StoreCatFoodExpert(Expert):
 
     def approach_bag(self, s: Skills) -> Iterator[np.ndarray]:
         """Base to where the pouch is 0.58 m ahead, centred (the grasp then stays within comfortable reach)."""
-        for _ in range(100):
-            bag = s.ctx.pose_in_base(BAG)[0]
-            error = np.array([bag[0] - 0.58, bag[1], 0.0])
-            if np.linalg.norm(error[:2]) < 0.01:
-                break
-            s.base_velocity = np.clip(1.5 * error, -0.3, 0.3)
-            yield s.action()
-        s.base_velocity = np.zeros(3)
-        yield from s.wait(0.3)
+        yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - [0.58, 0.0], max_speed=0.3, steps=100,
+                              settle=0.3)
 
     def drive_to_cabinet(self, s: Skills, standoff: float = 0.62, lateral: float = 0.0) -> Iterator[np.ndarray]:
         """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the
         right of its centre line."""
-        for _ in range(200):
-            cabinet = s.ctx.in_base(s.ctx.position(CABINET))
-            error = np.array([cabinet[0] - standoff, cabinet[1] - lateral, 0.0])  # cabinet seen `lateral` left
-            if np.linalg.norm(error[:2]) < 0.01:
-                break
-            s.base_velocity = np.clip(1.5 * error, -0.4, 0.4)
-            yield s.action()
-        s.base_velocity = np.zeros(3)
-        yield from s.wait(0.5)
+        # the cabinet is seen `lateral` to the left
+        yield from s.approach(lambda: s.ctx.in_base(s.ctx.position(CABINET))[:2] - [standoff, lateral],
+                              max_speed=0.4, steps=200, settle=0.5)
 
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
         cabinet = s.ctx.in_base(s.ctx.position(CABINET))

@@ -29,14 +29,16 @@ class SubtaskTracker:
         self.conditions = {}
         self.active = 0
         self._started = ctx.time
-        self._evaluate_conditions(ctx)
+        if self.subtasks:
+            self._evaluate_conditions(ctx)
 
-    def _evaluate_conditions(self, ctx: TaskContext) -> None:
-        if self.active < len(self.subtasks):
-            subtask = self.subtasks[self.active]
-            flags = {name: bool(p(ctx)) for name, p in subtask.conditions.items()}
-            flags["timed_out"] = ctx.time - self._started > subtask.time_budget + 1e-9
-            self.conditions[subtask.name] = flags
+    def _evaluate_conditions(self, ctx: TaskContext) -> dict[str, bool]:
+        """The active subtask's flags now (stored in `conditions`)."""
+        subtask = self.subtasks[self.active]
+        flags = {name: bool(p(ctx)) for name, p in subtask.conditions.items()}
+        flags["timed_out"] = ctx.time - self._started > subtask.time_budget + 1e-9
+        self.conditions[subtask.name] = flags
+        return flags
 
     def note_active(self, flag: str) -> None:
         """Set a robot-level flag (e.g. `tipped`) in the active subtask's conditions."""
@@ -46,9 +48,8 @@ class SubtaskTracker:
     def fail_active(self, reason: str) -> None:
         """Fail the active subtask for a reason outside its own predicates (e.g. the robot tipped)."""
         if not self.failed and self.active < len(self.subtasks):
-            name = self.subtasks[self.active].name
-            self.status[name] = FAILED
-            self.conditions.setdefault(name, {})[reason] = True
+            self.status[self.subtasks[self.active].name] = FAILED
+            self.note_active(reason)
 
     @property
     def failed(self) -> bool:
@@ -61,14 +62,13 @@ class SubtaskTracker:
     def update(self, ctx: TaskContext) -> None:
         while not self.failed and self.active < len(self.subtasks):
             subtask = self.subtasks[self.active]
-            self._evaluate_conditions(ctx)
+            flags = self._evaluate_conditions(ctx)
             if subtask.success(ctx):
                 self.status[subtask.name] = SUCCESS
                 self.active += 1
                 self._started = ctx.time
                 continue
-            overtime = ctx.time - self._started > subtask.time_budget + 1e-9
-            if overtime or (subtask.failure is not None and subtask.failure(ctx)):
+            if flags["timed_out"] or (subtask.failure is not None and subtask.failure(ctx)):
                 self.status[subtask.name] = FAILED
             break
 
