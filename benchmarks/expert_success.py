@@ -3,8 +3,7 @@
 For each task, runs the task's scripted expert on seeds 0..N-1 through the env's public EE action space
 (no cameras rendered) and prints, like the paper's Table: overall successes and, per subtask, k/n where
 n counts the trials that reached the subtask (an episode ends at its first subtask failure), and how
-many episodes never tipped the robot (`TipMonitor`; a tip does not end the episode unless the env is
-made with fail_on_tip=True) with the largest wheel lift. Writes JSON. Episodes run in parallel
+many episodes never tipped the robot (`TipMonitor`; a tip fails the episode) with the largest wheel lift. Writes JSON. Episodes run in parallel
 worker processes.
 
     python benchmarks/expert_success.py [--tasks StoreCatFood ThrowToy] [--episodes 100] [--workers 2]

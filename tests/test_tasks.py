@@ -149,10 +149,10 @@ def test_scenes_have_no_attachment_constraints_or_mocap(name):
 
 @pytest.mark.parametrize("name", TASK_NAMES)
 def test_scripted_expert_solves_ten_seeds(name):
-    """StoreCatFood's expert also never tips (`fail_on_tip`); ThrowToy's spin still may (see the README)."""
+    """The expert solves the task without tipping the robot (a tip fails the episode)."""
     successes = []
     for seed in range(10):
-        env = gym.make(f"Astribot/{name}-v0", cameras=(), fail_on_tip=name == "StoreCatFood")
+        env = gym.make(f"Astribot/{name}-v0", cameras=())
         obs, _ = env.reset(seed=seed)
         expert = env.unwrapped.task.expert()
         expert.reset(env, seed=seed)

@@ -69,8 +69,8 @@ def test_physics_log_records_every_step_once_and_keeps_the_newest_when_unread():
     assert log.sensor("ground_force").shape == (len(log), 3)
 
 
-def test_a_tip_is_noted_in_the_running_subtask_and_fails_it_when_asked():
-    noted = drive_and_stop(2.0, "Astribot/ThrowToy-v0")
+def test_a_tip_fails_the_running_subtask_or_is_only_noted_when_asked():
+    noted = drive_and_stop(2.0, "Astribot/ThrowToy-v0", fail_on_tip=False)
     assert noted["tipped"] and noted["conditions"]["pick_up"]["tipped"] and noted["subtasks"]["pick_up"] == "pending"
-    failed = drive_and_stop(2.0, "Astribot/ThrowToy-v0", fail_on_tip=True)
+    failed = drive_and_stop(2.0, "Astribot/ThrowToy-v0")
     assert failed["subtasks"]["pick_up"] == "failed" and failed["conditions"]["pick_up"]["tipped"]

@@ -284,7 +284,7 @@ def test_large_ee_steps_are_clipped():
     action[7] = 5.0  # 5 m in one step: clipped to the 0.25 m step bound
     applied = c.step(u.data, action, u._advance)
     assert applied[7] == pytest.approx(0.25)
-    for _ in range(10):
+    for _ in range(20):
         env.step(c.hold_action(u.data))
     moved = pm.delta(start, c.commanded_ee_poses(u.data)["left"], "ee_delta_ego")[:3]
     np.testing.assert_allclose(moved, [0.25, 0.0, 0.0], atol=2e-3)

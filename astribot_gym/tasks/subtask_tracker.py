@@ -14,21 +14,25 @@ class SubtaskTracker:
     Each `update` checks the active subtask: success moves on to the next (several may complete in one
     step); failure, or its time budget running out, fails it and ends the episode. `conditions` holds
     each reached subtask's named flags (`Subtask.conditions`, plus `timed_out` and, through
-    `fail_active`, robot-level reasons such as `tipped`) as of its last evaluation.
+    `fail_active`, robot-level reasons such as `tipped`) as of its last evaluation; `seconds` the time
+    each ended subtask was active (from the previous one's end to its own success or failure).
     """
 
     def __init__(self, subtasks: tuple[Subtask, ...]):
         self.subtasks = subtasks
         self.status: dict[str, str] = {}
         self.conditions: dict[str, dict[str, bool]] = {}
+        self.seconds: dict[str, float] = {}
         self.active = 0
         self._started = 0.0
+        self._now = 0.0
 
     def reset(self, ctx: TaskContext) -> None:
         self.status = {s.name: PENDING for s in self.subtasks}
         self.conditions = {}
+        self.seconds = {}
         self.active = 0
-        self._started = ctx.time
+        self._started = self._now = ctx.time
         if self.subtasks:
             self._evaluate_conditions(ctx)
 
@@ -48,7 +52,7 @@ class SubtaskTracker:
     def fail_active(self, reason: str) -> None:
         """Fail the active subtask for a reason outside its own predicates (e.g. the robot tipped)."""
         if not self.failed and self.active < len(self.subtasks):
-            self.status[self.subtasks[self.active].name] = FAILED
+            self._end(FAILED)
             self.note_active(reason)
 
     @property
@@ -59,17 +63,23 @@ class SubtaskTracker:
     def succeeded(self) -> bool:
         return self.active == len(self.subtasks)
 
+    def _end(self, status: str) -> None:
+        name = self.subtasks[self.active].name
+        self.status[name] = status
+        self.seconds[name] = self._now - self._started
+
     def update(self, ctx: TaskContext) -> None:
+        self._now = ctx.time
         while not self.failed and self.active < len(self.subtasks):
             subtask = self.subtasks[self.active]
             flags = self._evaluate_conditions(ctx)
             if subtask.success(ctx):
-                self.status[subtask.name] = SUCCESS
+                self._end(SUCCESS)
                 self.active += 1
                 self._started = ctx.time
                 continue
             if flags["timed_out"] or (subtask.failure is not None and subtask.failure(ctx)):
-                self.status[subtask.name] = FAILED
+                self._end(FAILED)
             break
 
     def progress(self, ctx: TaskContext) -> float:

@@ -22,10 +22,10 @@ class TaskEnv(AstribotEnv):
     Episodes end (`terminated`) at the first subtask failure or when every subtask succeeded, and are
     truncated at the task's time limit. `info` holds `subtasks` (name -> "pending" / "success" /
     "failed"), `conditions` (subtask -> the named flags behind its verdict, as of its last
-    evaluation), `subtask_index` (the active subtask; its count once all succeeded) and `is_success`.
-    A tip of the robot (`info["tipped"]`, `TipMonitor`) is noted in the running subtask's conditions,
-    and fails it with `fail_on_tip=True` (off by default until the scripted experts are dynamically
-    feasible: see the README).
+    evaluation), `subtask_seconds` (subtask -> how long it was active, once it ended), `subtask_index`
+    (the active subtask; its count once all succeeded) and `is_success`.
+    A tip of the robot (`info["tipped"]`, `TipMonitor`) fails the running subtask (`tipped` in its
+    conditions); with `fail_on_tip=False` it is only noted there (to study a motion that tips).
 
     Rewards: "dense" (default) is the staged progress in [0, 1] each step, completed subtasks plus the
     active one's shaping term over the number of subtasks; "sparse" is 1 on the step the task
@@ -34,7 +34,7 @@ class TaskEnv(AstribotEnv):
     Args:
         task: a task name (e.g. "StoreCatFood") or a `TaskSpec`.
         reward_type: "dense" or "sparse".
-        fail_on_tip: whether a tip of the robot fails the running subtask.
+        fail_on_tip: whether a tip of the robot fails the running subtask (default) or is only noted.
         action_mode: "ee" (default for tasks) or "joint"; other keyword arguments as `AstribotEnv`.
     """
 
@@ -44,7 +44,7 @@ class TaskEnv(AstribotEnv):
         *,
         reward_type: str = "dense",
         action_mode: str = "ee",
-        fail_on_tip: bool = False,
+        fail_on_tip: bool = True,
         **kwargs: Any,
     ):
         self.task = get_task(task) if isinstance(task, str) else task
@@ -99,6 +99,7 @@ class TaskEnv(AstribotEnv):
         if hasattr(self, "tracker") and self.tracker.status:
             info["subtasks"] = dict(self.tracker.status)
             info["conditions"] = {name: dict(flags) for name, flags in self.tracker.conditions.items()}
+            info["subtask_seconds"] = dict(self.tracker.seconds)
             info["subtask_index"] = self.tracker.active
             info["is_success"] = self.tracker.succeeded
         return info

@@ -152,7 +152,7 @@ class ThrowToyExpert(Expert):
             theta += step
             if theta >= release:
                 s.grippers[1] = 0.0
-            lift = 0.5 * np.clip((theta - (release - 0.8)) / 0.8, 0.0, 1.0)
+            lift = 0.3 * np.clip((theta - (release - 0.8)) / 0.8, 0.0, 1.0)
             yield s.action(hands(theta, lift), np.array([0.0, 0.0, 0.0, step]))
         # bring the hand in, then let the base spin down gently (a hard stop with the arm out tips the robot)
         yield from s.move({"right": gripper_pose([0.35, -0.35, 0.9], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])},
@@ -164,7 +164,7 @@ class ThrowToyExpert(Expert):
 
 
 #: The throwing hand's position relative to the waist's heading: out to the right, slightly forward.
-HAND_OUT = np.array([0.3, -0.72, 0.85])
+HAND_OUT = np.array([0.3, -0.72, 0.95])
 
 
 TASK = TaskSpec(

@@ -26,6 +26,8 @@ class WholeBodyIKConfig:
             respected when it carries the upper body. Joint ranges are approached exponentially at a rate
             (1/s) the slowest of these decelerations can follow: 0.9 / torso_acceleration_time (range
             gain of `JointBoxLimit` = rate / rate_hz), so braking at a joint limit never needs more.
+            The pitch joints get 1 s: pitching the upper body faster (0.5 s) lifted wheels in the
+            scripted experts' bent-over moves (`TipMonitor`).
         collision_min_distance / collision_detection_distance: self-collision margins (m). A pair
             entering the detection distance may approach at collision_rate * (detection - min), so
             the band has to leave the arms room to brake from full speed.
@@ -53,7 +55,7 @@ class WholeBodyIKConfig:
     arm_posture_cost: float = 0.001
     damping: float = 1e-4
     velocity_scale: float = 0.99
-    torso_acceleration_time: float = 0.5
+    torso_acceleration_time: float = 1.0
     waist_acceleration_time: float = 0.2
     arm_acceleration_time: float = 0.06
     collision_min_distance: float = 0.03
