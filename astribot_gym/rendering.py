@@ -7,7 +7,7 @@ so it works headless even when `mujoco` was imported before `astribot_gym`.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import mujoco
 import numpy as np
@@ -56,7 +56,10 @@ class CameraRenderer:
             self._cameras.append(cam)
         self._shape = (height, width, 3)
 
-    def render(self, data: mujoco.MjData) -> dict[str, np.ndarray]:
+    def render(self, data: mujoco.MjData, overlays: Mapping[str, tuple[str, str]] | None = None
+               ) -> dict[str, np.ndarray]:
+        """One image per camera; `overlays` maps a camera to two columns of text (lines split by
+        newlines) drawn at its top left by MuJoCo's own text overlay."""
         self._gl.make_current()
         images = {}
         for name, cam in zip(self.cameras, self._cameras):
@@ -64,6 +67,10 @@ class CameraRenderer:
                 self.model, data, self._option, None, cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene
             )
             mujoco.mjr_render(self._viewport, self._scene, self._context)
+            if overlays and name in overlays:
+                left, right = overlays[name]
+                mujoco.mjr_overlay(mujoco.mjtFont.mjFONT_NORMAL, mujoco.mjtGridPos.mjGRID_TOPLEFT,
+                                   self._viewport, left, right, self._context)
             pixels = np.empty(self._shape, dtype=np.uint8)
             mujoco.mjr_readPixels(pixels, None, self._viewport, self._context)
             images[name] = np.ascontiguousarray(pixels[::-1])

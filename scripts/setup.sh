@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Create ./.venv with Python >= 3.12 and install the project into it.
 #   scripts/setup.sh          the env suite (astribot-gym) and the LeRobot plugin (lerobot_policy_duocore)
-#   scripts/setup.sh --test   ... plus the test extras
+#   scripts/setup.sh --test   ... plus the test extras and Ray (the benchmark's cluster backend is tested)
 # Python: python3.12 on PATH, else pyenv's 3.12, else any Python >= 3.13; override with PYTHON=/path/to/python.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -57,7 +57,7 @@ fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 # LeRobot 0.6 pins torch < 2.12: pip then installs a CUDA build of torch (several GB, a few minutes).
 if [ "$with_tests" = 1 ]; then
-  .venv/bin/python -m pip install --quiet -e ".[test]" -e "./lerobot_duocore[test]"
+  .venv/bin/python -m pip install --quiet -e ".[test,ray]" -e "./lerobot_duocore[test]"
 else
   .venv/bin/python -m pip install --quiet -e . -e ./lerobot_duocore
 fi

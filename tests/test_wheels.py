@@ -43,6 +43,7 @@ import sys
 import lerobot_policy_duocore
 from lerobot.policies.factory import get_policy_class, make_policy_config
 from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep  # noqa: F401
+from lerobot_policy_duocore.sim.bench_runner import PolicyRunner  # noqa: F401
 assert lerobot_policy_duocore.__file__.startswith(sys.prefix), lerobot_policy_duocore.__file__
 assert get_policy_class("duocore").__name__ == "DuoCorePolicy"
 assert type(make_policy_config("duocore")).__name__ == "DuoCoreConfig"
@@ -86,12 +87,18 @@ def test_env_wheel_ships_every_package_and_asset(wheels):
 
 
 def test_env_wheel_installs_and_runs_without_torch_or_lerobot(wheels, tmp_path):
-    """A plain `pip install` of the env wheel into a new venv (its dependencies from the index)."""
+    """A plain `pip install` of the env wheel into a new venv (its dependencies from the index); its
+    `astribot-bench` console script runs a trial."""
     venv.create(tmp_path / "venv", with_pip=True)
     python = tmp_path / "venv" / "bin" / "python"
     subprocess.run([str(python), "-m", "pip", "install", "-q", str(wheels["env"])], check=True,
                    capture_output=True, timeout=900)
     assert run_in(python, CHECK_ENV, tmp_path).startswith("ok")
+    bench = subprocess.run([str(tmp_path / "venv" / "bin" / "astribot-bench"), "--tasks", "ThrowToy", "--trials", "1",
+                            "--workers", "1", "--out", str(tmp_path / "bench")], cwd=tmp_path, capture_output=True,
+                           text=True, timeout=600)
+    assert bench.returncode == 0 and "throw the toy far away" in bench.stdout, bench.stdout + bench.stderr
+    assert (tmp_path / "bench" / "results.json").is_file()
     probe = "import importlib.util as u; print(u.find_spec('torch'), u.find_spec('lerobot'))"
     assert run_in(python, probe, tmp_path).split() == ["None", "None"]
 

@@ -37,7 +37,8 @@ from astribot_gym.tasks import predicates as P
 from astribot_gym.tasks.context import TaskContext
 from astribot_gym.tasks.expert import Expert
 from astribot_gym.tasks.skills import Skills, gripper_pose
-from astribot_gym.tasks.spec import Protocol, Subtask, TaskSpec
+from astribot_gym.tasks.paper_table import PAPER_RESULTS
+from astribot_gym.tasks.spec import Subtask, TaskSpec
 
 BAG, CABINET, DOOR = "cat_food", "cabinet", "door"
 INTERIOR = "cabinet_interior"
@@ -238,6 +239,6 @@ TASK = TaskSpec(
     subtasks=SUBTASKS,
     initialize=initialize,
     expert=StoreCatFoodExpert,
-    protocol=Protocol(demos=50, trials=20),
+    protocol=PAPER_RESULTS["StoreCatFood"].protocol,
     episode_seconds=60.0,
 )

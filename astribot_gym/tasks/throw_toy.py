@@ -33,7 +33,8 @@ from astribot_gym.tasks import predicates as P
 from astribot_gym.tasks.context import TaskContext
 from astribot_gym.tasks.expert import Expert
 from astribot_gym.tasks.skills import Skills, gripper_pose
-from astribot_gym.tasks.spec import Protocol, Subtask, TaskSpec
+from astribot_gym.tasks.paper_table import PAPER_RESULTS
+from astribot_gym.tasks.spec import Subtask, TaskSpec
 
 TOY = "toy"
 THROW_DISTANCE = 2.0
@@ -174,6 +175,6 @@ TASK = TaskSpec(
     subtasks=SUBTASKS,
     initialize=initialize,
     expert=ThrowToyExpert,
-    protocol=Protocol(demos=74, trials=20),
+    protocol=PAPER_RESULTS["ThrowToy"].protocol,
     episode_seconds=30.0,
 )

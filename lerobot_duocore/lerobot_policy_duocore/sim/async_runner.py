@@ -27,6 +27,7 @@ import argparse
 import json
 import math
 import time
+from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor, wait
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -78,9 +79,10 @@ class EpisodeResult:
     dropped_chunks: int
     solver_fallbacks: int
     recording: RecordedChunkSource | None = field(default=None, repr=False)
+    info: dict = field(default_factory=dict, repr=False)  # the env's info at the last evaluation
 
     def summary(self) -> dict:
-        return {k: v for k, v in asdict(self).items() if k != "recording"}
+        return {k: v for k, v in asdict(self).items() if k not in ("recording", "info")}
 
 
 @dataclass
@@ -123,9 +125,10 @@ class AsyncRunner:
         chunk = self.policy(observation)
         return chunk, time.perf_counter() - start if self.latency is None else self.latency
 
-    def run_episode(self, seed: int, max_seconds: float | None = None, record: bool = False) -> EpisodeResult:
+    def run_episode(self, seed: int, max_seconds: float | None = None, record: bool = False,
+                    on_evaluate: Callable[[dict], None] | None = None) -> EpisodeResult:
         """One episode until the task ends (success, failure, its time limit) or `max_seconds`; `seed`
-        seeds the env and the policy."""
+        seeds the env and the policy. `on_evaluate(info)` is called after each 50 ms evaluation."""
         env, stream = self.env, self.stream
         wall = time.perf_counter()
         env.reset(seed=seed)
@@ -139,7 +142,7 @@ class AsyncRunner:
         chunks, observed_at, arrived_at, latencies = [], [], [], []
         pending: _Inference | None = None
         last_request, t, physics, judged, observations, paused = -math.inf, 0.0, 0, 0, 0, 0
-        done, success = False, False
+        done, success, info = False, False, {}
         with ThreadPoolExecutor(max_workers=1, thread_name_prefix="policy") as worker:
             while not done and (max_seconds is None or t < max_seconds - 1e-9):
                 if pending is not None:
@@ -175,6 +178,8 @@ class AsyncRunner:
                     _, terminated, truncated, info = env.evaluate()
                     success = bool(info.get("is_success", False))
                     done = terminated or truncated
+                    if on_evaluate is not None:
+                        on_evaluate(info)
             if pending is not None:
                 pending.future.result()  # let the last inference finish before the thread goes
         updates = rtg.updates if rtg is not None else []
@@ -191,7 +196,7 @@ class AsyncRunner:
             latency_max=float(np.max(latencies)) if latencies else math.nan,
             paused_seconds=float(paused * TICK_DT),
             dropped_chunks=sum(u.dropped for u in updates), solver_fallbacks=sum(bool(u.fallback) for u in updates),
-            recording=recording,
+            recording=recording, info=info,
         )
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from astribot_gym.bench.seeds import EVALUATION_SEED_START, check_collection_seeds
 from astribot_gym.recording import record_episode
 from astribot_gym.tasks import TASKS, get_task
 from lerobot_policy_duocore.data.episode_writer import EpisodeWriter
@@ -38,7 +39,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     storage.add_argument("--video", dest="use_videos", action="store_true", default=True, help="store MP4 videos")
     storage.add_argument("--images", dest="use_videos", action="store_false", help="store PNG images")
     parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1), help="simulation processes")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the first episode")
+    parser.add_argument("--seed", type=int, default=0,
+                        help=f"seed of the first episode (demonstration seeds lie below {EVALUATION_SEED_START}, "
+                             "the first evaluation seed of astribot-bench)")
     parser.add_argument("--noise", type=float, default=1.0, help="scale of the expert's controlled noise")
     parser.add_argument("--resume", action="store_true", help="add to an existing dataset up to --episodes")
     parser.add_argument("--keep-failures", action="store_true", help="keep unsuccessful episodes too")
@@ -51,6 +54,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         parser.error("--resolution must be at least 16")
     if args.workers < 1:
         parser.error("--workers must be at least 1")
+    try:
+        check_collection_seeds(args.seed, args.episodes)
+    except ValueError as error:
+        parser.error(str(error))
     args.root = args.root or Path("outputs/datasets") / args.task
     args.repo_id = args.repo_id or f"astribot/{args.task}"
     return args
@@ -72,6 +79,7 @@ def collect(args: argparse.Namespace) -> dict[str, int]:
         while done + kept < args.episodes:
             # never more episodes in flight than are still needed (if they all succeed)
             while len(pending) < min(2 * args.workers, args.episodes - done - kept):
+                check_collection_seeds(next_seed, 1)  # (failed episodes use up seeds too)
                 pending.append(pool.submit(record_episode, args.task, next_seed, size, noise=args.noise))
                 next_seed += 1
             record = pending.popleft().result()

@@ -1,7 +1,8 @@
 """`astribot-replay`: re-execute recorded actions from each episode's seed and check the demonstrations.
 
 For every episode it rebuilds the initial state from `episode_seed`, executes the recorded actions of
-one representation (the EE mode for `ee_*`, the joint mode for `joint`), and reports task success,
+one representation (the EE mode for `ee_*`, the joint mode for `joint`), holds still for up to 2 s
+for an event under way at the end (a toy in flight), and reports task success,
 per-joint-group tracking error (commanded servo target vs measured position, every step), and a PNG
 like the paper's tracking figure: commanded vs actual for 6 joints, with the error.
 """
@@ -61,8 +62,14 @@ def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, d
     return tasks.pop(), episodes
 
 
+#: After the recorded actions, the robot holds still this long (s) for an event already under way (a
+#: thrown toy still in the air: the replay's timing differs from the recording's by float32 rounding).
+SETTLE_SECONDS = 2.0
+
+
 def replay_episode(task: str, seed: int, actions: np.ndarray, representation: str) -> dict:
-    """Execute `actions` from the initial state of `seed`; record commanded and measured joint positions."""
+    """Execute `actions` from the initial state of `seed`, then hold still until the task ends (at most
+    `SETTLE_SECONDS`); record commanded and measured joint positions."""
     mode = "joint" if representation == "joint" else "ee"
     kwargs = {} if mode == "joint" else {"action_representation": representation}
     env = gym.make(f"Astribot/{task}-v0", cameras=(), action_mode=mode, **kwargs)
@@ -70,10 +77,12 @@ def replay_episode(task: str, seed: int, actions: np.ndarray, representation: st
     env.reset(seed=seed)
     commanded, measured = [], []
     info: dict = {}
-    for action in actions:
-        _, _, terminated, truncated, info = env.step(action)
-        commanded.append(u.robot.servo_targets(u.data)[:23].copy())
-        measured.append(u.data.qpos[u.robot.qpos_adr].copy())
+    settle = round(SETTLE_SECONDS * cv.CONTROL_HZ)
+    for k in range(len(actions) + settle):
+        _, _, terminated, truncated, info = env.step(actions[k] if k < len(actions) else u.hold_action())
+        if k < len(actions):
+            commanded.append(u.robot.servo_targets(u.data)[:23].copy())
+            measured.append(u.data.qpos[u.robot.qpos_adr].copy())
         if terminated or truncated:
             break
     env.close()
