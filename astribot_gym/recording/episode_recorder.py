@@ -54,9 +54,9 @@ def record_episode(
     noise: float = 1.0,
 ) -> EpisodeRecord:
     """Roll out the expert of `task` from `seed` (EE mode, `ee_delta_ego`) and record each frame:
-    the observation before the step, every representation of the step's action, the active subtask."""
+    the observation before the step (the task's environment state included), every representation of the step's action, the active subtask."""
     env = gym.make(f"Astribot/{task}-v0", cameras=cameras, image_size=image_size, action_mode="ee",
-                   action_representation="ee_delta_ego")
+                   action_representation="ee_delta_ego", environment_state=True)
     u = env.unwrapped
     try:
         obs, info = env.reset(seed=seed)
@@ -66,6 +66,7 @@ def record_episode(
         while True:
             frame = {f"observation.images.{c}": obs["pixels"][c] for c in cameras}
             frame["observation.state"] = obs["agent_pos"]
+            frame["observation.environment_state"] = obs["environment_state"]
             frame["subtask_index"] = np.array([info["subtask_index"]], dtype=np.int64)
             frame["episode_seed"] = np.array([seed], dtype=np.int64)
             before = {arm: pose.copy() for arm, pose in u.controller.ee_targets.items()}

@@ -11,7 +11,8 @@ the others are extra columns, so ablations switch by a config flag instead of re
 | `action.joint` | 25 | joint action: base velocity and the servo targets reached at the end of the step |
 
 Per frame also: `observation.images.<camera>` (video or image), `observation.state` (43,
-`conventions.STATE_NAMES`), `subtask_index` (the active subtask), `episode_seed` (to rebuild the
+`conventions.STATE_NAMES`), `observation.environment_state` (the task's object state,
+`TaskSpec.environment_state`: object poses in the base frame, mechanism joints), `subtask_index` (the active subtask), `episode_seed` (to rebuild the
 initial state for replay), and the task string (the task's instruction).
 """
 
@@ -31,9 +32,11 @@ ACTION_COLUMNS = {
 
 
 def dataset_features(
-    cameras: Sequence[str] = cv.CAMERAS, image_size: tuple[int, int] = (224, 224), use_videos: bool = True
+    cameras: Sequence[str] = cv.CAMERAS, image_size: tuple[int, int] = (224, 224), use_videos: bool = True,
+    environment_state_names: Sequence[str] = (),
 ) -> dict[str, dict]:
-    """The LeRobotDataset `features` argument for demonstrations of the suite."""
+    """The LeRobotDataset `features` argument for demonstrations of the suite (a task's
+    `environment_state_names` add `observation.environment_state`)."""
     features: dict[str, dict] = {
         f"observation.images.{camera}": {
             "dtype": "video" if use_videos else "image",
@@ -43,6 +46,9 @@ def dataset_features(
         for camera in cameras
     }
     features["observation.state"] = {"dtype": "float32", "shape": (len(cv.STATE_NAMES),), "names": list(cv.STATE_NAMES)}
+    if environment_state_names:
+        features["observation.environment_state"] = {
+            "dtype": "float32", "shape": (len(environment_state_names),), "names": list(environment_state_names)}
     for representation, column in ACTION_COLUMNS.items():
         names = cv.JOINT_ACTION_NAMES if representation == "joint" else cv.EE_ACTION_NAMES
         features[column] = {"dtype": "float32", "shape": (len(names),), "names": list(names)}

@@ -11,6 +11,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     from astribot_gym.tasks.context import TaskContext
+    from astribot_gym.tasks.environment_state import StateEntry
     from astribot_gym.tasks.expert import Expert
 
 #: A predicate decides a condition from the simulation state (see `predicates`).
@@ -65,6 +66,8 @@ class TaskSpec:
         protocol: the paper's number of demonstrations and evaluation trials.
         episode_seconds: time limit of an episode (truncation).
         init_keyframe: robot posture at reset.
+        environment_state: what a state-based policy observes of the scene (`environment_state`:
+            object poses in the base frame, mechanism joints), `observation.environment_state`.
     """
 
     name: str
@@ -76,3 +79,4 @@ class TaskSpec:
     protocol: Protocol
     episode_seconds: float
     init_keyframe: str = "ready"
+    environment_state: tuple["StateEntry", ...] = ()

@@ -12,6 +12,9 @@ Randomizations (uniform; `RANGES`, world frame, the base starts at the origin):
     - cabinet front face x in [1.20, 1.30] m, y in [-0.05, 0.05] m; door opening angle in [1.60, 1.85] rad;
     - robot base x, y in [-0.03, 0.03] m, yaw in [-0.05, 0.05] rad; posture: the `ready` keyframe.
 
+Environment state (`environment_state=True`; 19 values): the pouch's and the cabinet's poses in the
+base frame (position, 6-D rotation) and the door hinge angle.
+
 Success Conditions (`info["conditions"]` reports each flag):
     1. store (40 s budget): the pouch was lifted above 0.15 m with both grippers holding it
        (`lifted_with_both_arms`), lies entirely inside the cabinet (`inside`), released (`released`)
@@ -37,6 +40,7 @@ from astribot_gym.tasks import predicates as P
 from astribot_gym.tasks.context import TaskContext
 from astribot_gym.tasks.expert import Expert
 from astribot_gym.tasks.skills import Skills, gripper_pose
+from astribot_gym.tasks.environment_state import BodyPose, JointPosition
 from astribot_gym.tasks.paper_table import PAPER_RESULTS
 from astribot_gym.tasks.spec import Subtask, TaskSpec
 
@@ -241,4 +245,5 @@ TASK = TaskSpec(
     expert=StoreCatFoodExpert,
     protocol=PAPER_RESULTS["StoreCatFood"].protocol,
     episode_seconds=60.0,
+    environment_state=(BodyPose(BAG), BodyPose(CABINET), JointPosition(DOOR)),
 )

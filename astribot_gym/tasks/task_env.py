@@ -4,11 +4,15 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+from gymnasium import spaces
+
 from astribot_gym import conventions as cv
 from astribot_gym.envs.astribot_env import AstribotEnv
 from astribot_gym.robot import load_model
 from astribot_gym.tasks import get_task
 from astribot_gym.tasks.context import TaskContext
+from astribot_gym.tasks.environment_state import state_names, state_vector
 from astribot_gym.tasks.object_signals import object_bodies, object_sensors
 from astribot_gym.tasks.spec import TaskSpec
 from astribot_gym.tasks.subtask_tracker import SubtaskTracker
@@ -31,10 +35,15 @@ class TaskEnv(AstribotEnv):
     active one's shaping term over the number of subtasks; "sparse" is 1 on the step the task
     succeeds, else 0.
 
+    With `environment_state=True` the observation also holds `environment_state`: the task's
+    privileged object state (`TaskSpec.environment_state`, names in `environment_state_names`; float32),
+    LeRobot's `observation.environment_state`.
+
     Args:
         task: a task name (e.g. "StoreCatFood") or a `TaskSpec`.
         reward_type: "dense" or "sparse".
         fail_on_tip: whether a tip of the robot fails the running subtask (default) or is only noted.
+        environment_state: also observe the task's object state.
         action_mode: "ee" (default for tasks) or "joint"; other keyword arguments as `AstribotEnv`.
     """
 
@@ -45,6 +54,7 @@ class TaskEnv(AstribotEnv):
         reward_type: str = "dense",
         action_mode: str = "ee",
         fail_on_tip: bool = True,
+        environment_state: bool = False,
         **kwargs: Any,
     ):
         self.task = get_task(task) if isinstance(task, str) else task
@@ -58,11 +68,23 @@ class TaskEnv(AstribotEnv):
         self.tracker = SubtaskTracker(self.task.subtasks)
         self.max_episode_steps = round(self.task.episode_seconds * cv.CONTROL_HZ)
         self._steps = 0
+        self.environment_state_names = state_names(self.task.environment_state)
+        self._observe_environment_state = environment_state
+        if environment_state:
+            size = len(self.environment_state_names)
+            self.observation_space = spaces.Dict({**self.observation_space.spaces, "environment_state": spaces.Box(
+                -np.inf, np.inf, (size,), dtype=np.float32)})
 
     def _load_model(self, scene_xml):
         """The task scene with the physics-rate signals of its objects (`object_signals`)."""
         bodies = object_bodies(load_model(scene_xml))
         return load_model(scene_xml, sensors=object_sensors(bodies))
+
+    def _observation(self) -> dict[str, Any]:
+        obs = super()._observation()
+        if self._observe_environment_state:
+            obs["environment_state"] = state_vector(self.ctx, self.task.environment_state).astype(np.float32)
+        return obs
 
     @property
     def task_description(self) -> str:

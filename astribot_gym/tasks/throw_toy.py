@@ -9,6 +9,8 @@ Randomizations (uniform; `RANGES`):
       yaw in [-45, 45] deg;
     - robot base x, y in [-0.03, 0.03] m, yaw in [-0.1, 0.1] rad; posture: the `ready` keyframe.
 
+Environment state (`environment_state=True`; 9 values): the toy's pose in the base frame.
+
 Success Conditions (`info["conditions"]` reports each flag):
     1. pick_up (15 s budget): the toy is held between both pads of a gripper (`held`) more than
        0.25 m above the floor (`lifted`) for 0.2 s; fails if it is pushed more than 1.2 m from the
@@ -33,6 +35,7 @@ from astribot_gym.tasks import predicates as P
 from astribot_gym.tasks.context import TaskContext
 from astribot_gym.tasks.expert import Expert
 from astribot_gym.tasks.skills import Skills, gripper_pose
+from astribot_gym.tasks.environment_state import BodyPose
 from astribot_gym.tasks.paper_table import PAPER_RESULTS
 from astribot_gym.tasks.spec import Subtask, TaskSpec
 
@@ -177,4 +180,5 @@ TASK = TaskSpec(
     expert=ThrowToyExpert,
     protocol=PAPER_RESULTS["ThrowToy"].protocol,
     episode_seconds=30.0,
+    environment_state=(BodyPose(TOY),),
 )

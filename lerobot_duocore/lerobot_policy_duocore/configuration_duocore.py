@@ -8,18 +8,23 @@ from lerobot.configs import FeatureType, NormalizationMode, PolicyFeature
 from lerobot.configs.policies import PreTrainedConfig
 from lerobot.optim.optimizers import AdamWConfig
 from lerobot.optim.schedulers import DiffuserSchedulerConfig
-from lerobot.utils.constants import ACTION, OBS_STATE
+from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_IMAGES
 
 from astribot_gym.conventions import ACTION_REPRESENTATIONS, CONTROL_HZ
 from astribot_gym.recording.schema import ACTION_COLUMNS
 from lerobot_policy_duocore.rtg.config import RTGConfig
 
-#: Model sizes per preset. "paper": the paper's widths at 224x224 (49 tokens per camera, 148 in all
-#: with three cameras and the state token); the paper gives no depths: ours are 4 encoder layers (run
-#: once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 112x112 images (16 tokens
-#: per camera), a narrower, shallower transformer, for training and tests on a CPU.
-PRESETS: dict[str, dict[str, int | None]] = {
+#: Inputs and model sizes per preset. "paper": the paper's widths at 224x224 (49 tokens per camera,
+#: 148 in all with three cameras and the state token); the paper gives no depths: ours are 4 encoder
+#: layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 112x112
+#: images (16 tokens per camera), a narrower, shallower transformer, for training and tests on a CPU.
+#: Both see the cameras and the robot state, as the paper's policy does. "state": no cameras; the
+#: robot state and the task's privileged object state (`observation.environment_state`), two tokens,
+#: for fast CPU training of a state-based policy.
+PRESETS: dict[str, dict[str, object]] = {
     "paper": {
+        "cameras": None,
+        "use_environment_state": False,
         "image_size": None,
         "dim_model": 384,
         "n_heads": 6,
@@ -28,12 +33,24 @@ PRESETS: dict[str, dict[str, int | None]] = {
         "n_decoder_layers": 3,
     },
     "cpu": {
+        "cameras": None,
+        "use_environment_state": False,
         "image_size": 112,
         "dim_model": 128,
         "n_heads": 4,
         "dim_feedforward": 512,
         "n_encoder_layers": 2,
         "n_decoder_layers": 2,
+    },
+    "state": {
+        "cameras": [],
+        "use_environment_state": True,
+        "image_size": None,
+        "dim_model": 128,
+        "n_heads": 4,
+        "dim_feedforward": 512,
+        "n_encoder_layers": 2,
+        "n_decoder_layers": 3,
     },
 }
 
@@ -46,22 +63,27 @@ INFERENCE_SCHEDULERS = ("DDIM", "DDPM")
 @PreTrainedConfig.register_subclass("duocore")
 @dataclass
 class DuoCoreConfig(PreTrainedConfig):
-    """DuoCore-WB: RGB views + robot state -> a chunk of whole-body actions by conditional denoising.
+    """DuoCore-WB: RGB views, robot state and object state (any subset) -> a chunk of whole-body
+    actions by conditional denoising.
 
     Architecture (paper, "Model Architecture"): each camera image goes through a ResNet-small (the
     ResNet-18 layout, no pretrained weights) to a (H/32)x(W/32)x512 map, a 1x1 conv to `dim_model` and
     one token per cell, plus a learnable positional embedding table per camera (one vector per cell:
     it marks both the cell and the camera); the state is one linear token plus a learnable modality
-    embedding. All tokens go through a transformer encoder. The denoiser embeds the noisy action
+    embedding; the task's object state (`observation.environment_state`), when used, one more linear
+    token with its own modality embedding. All tokens go through a transformer encoder. The denoiser embeds the noisy action
     chunk linearly, adds a fixed sinusoidal timestep embedding per chunk position and the embedded
     diffusion step, and runs a transformer decoder that cross-attends to the encoded tokens; a
     linear layer maps back to the action dimension. Training: DDPM with epsilon-prediction MSE.
     Inference: DDIM or DDPM with `num_inference_steps` steps.
 
-    Size fields left at None are filled from `PRESETS[preset]`; explicit values win.
+    Input and size fields left at None are filled from `PRESETS[preset]`; explicit values win.
 
     Args (beyond LeRobot's `PreTrainedConfig`):
-        preset: "paper" (default, GPU) or "cpu".
+        preset: "paper" (default, GPU), "cpu" or "state".
+        cameras: the dataset cameras the policy sees (names after `observation.images.`); None: all of
+            them, empty: none.
+        use_environment_state: condition on `observation.environment_state` if the dataset has it.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -87,6 +109,8 @@ class DuoCoreConfig(PreTrainedConfig):
 
     preset: str = "paper"
     action_representation: str = "ee_delta_ego"
+    cameras: list[str] | None = None
+    use_environment_state: bool | None = None
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -96,6 +120,7 @@ class DuoCoreConfig(PreTrainedConfig):
         default_factory=lambda: {
             "VISUAL": NormalizationMode.MEAN_STD,
             "STATE": NormalizationMode.MIN_MAX,
+            "ENV": NormalizationMode.MIN_MAX,
             "ACTION": NormalizationMode.MIN_MAX,
         }
     )
@@ -176,18 +201,31 @@ class DuoCoreConfig(PreTrainedConfig):
 
     @property
     def n_condition_tokens(self) -> int:
-        """Camera tokens of every view plus the state token (148 for three 224x224 views)."""
-        return sum(self.tokens_per_camera(ft.shape) for ft in self.image_features.values()) + 1
+        """Camera tokens of every view, plus one for the state and one for the object state if used
+        (148 for three 224x224 views and the state)."""
+        images = sum(self.tokens_per_camera(ft.shape) for ft in self.image_features.values())
+        return images + (self.robot_state_feature is not None) + (self.env_state_feature is not None)
 
     def validate_features(self) -> None:
-        """Checks the inputs and keeps only the configured action column as the `action` output."""
-        if not self.image_features:
-            raise ValueError("DuoCore-WB needs at least one camera ('observation.images.<camera>') input")
+        """Keeps the inputs the policy uses (`cameras`, the state, `use_environment_state`), checks
+        them, and keeps only the configured action column as the `action` output."""
+        available = {key.removeprefix(f"{OBS_IMAGES}."): key for key in self.image_features}
+        if self.cameras is not None:
+            missing = set(self.cameras) - set(available)
+            if missing:
+                raise ValueError(f"cameras {sorted(missing)} are not in the dataset (it has {sorted(available)})")
+            dropped = {key for name, key in available.items() if name not in self.cameras}
+            self.input_features = {k: v for k, v in self.input_features.items() if k not in dropped}
+        if not self.use_environment_state:
+            self.input_features = {k: v for k, v in self.input_features.items() if k != OBS_ENV_STATE}
+        elif self.env_state_feature is None:
+            raise ValueError(f"use_environment_state needs the dataset's '{OBS_ENV_STATE}' (recorded by "
+                             "astribot-collect)")
+        if not (self.image_features or self.robot_state_feature or self.env_state_feature):
+            raise ValueError("DuoCore-WB needs at least one input: a camera, the state or the object state")
         shapes = {ft.shape for ft in self.image_features.values()}
         if len(shapes) > 1:
             raise ValueError(f"all camera images must have the same shape, got {sorted(shapes)}")
-        if self.robot_state_feature is None:
-            raise ValueError(f"DuoCore-WB needs the '{OBS_STATE}' input")
         column = self.action_column
         if column in self.output_features:
             shape = self.output_features[column].shape

@@ -15,7 +15,7 @@ from lerobot.datasets import LeRobotDatasetMetadata
 from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.processor import NormalizerProcessorStep, TransitionKey, UnnormalizerProcessorStep
 from lerobot.processor.converters import create_transition
-from lerobot.utils.constants import ACTION, OBS_STATE
+from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_STATE
 from torch import Tensor, nn
 
 from lerobot_policy_duocore.action_targets import ActionTargets
@@ -29,23 +29,28 @@ _STAT_KEYS = ("min", "max", "mean", "std")
 
 
 class ConditionEncoder(nn.Module):
-    """Camera images and state -> encoded condition tokens (B, N, dim).
+    """Camera images, state and object state (whichever the config uses) -> condition tokens (B, N, dim).
 
-    tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s], where P_c is camera c's
-    learnable (cells x dim) positional table and m_s the state's modality embedding; then a pre-norm
-    transformer encoder and a final LayerNorm.
+    tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s] + [W_e e + m_e], where
+    P_c is camera c's learnable (cells x dim) positional table, m_s and m_e the state's and the object
+    state's modality embeddings; then a pre-norm transformer encoder and a final LayerNorm.
     """
 
     def __init__(self, config: DuoCoreConfig):
         super().__init__()
         dim = config.dim_model
-        image_shape = next(iter(config.image_features.values())).shape
         self.cameras = list(config.image_features)
-        self.tokenizer = ImageTokenizer(dim, config.image_size, config.use_group_norm)
-        cells = config.tokens_per_camera(image_shape)
-        self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
-        self.state_in = nn.Linear(config.robot_state_feature.shape[0], dim)
-        self.state_embedding = nn.Parameter(torch.randn(1, 1, dim) * 0.02)
+        if self.cameras:
+            image_shape = next(iter(config.image_features.values())).shape
+            self.tokenizer = ImageTokenizer(dim, config.image_size, config.use_group_norm)
+            cells = config.tokens_per_camera(image_shape)
+            self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
+        # one token per vector input (batch key), each with its linear layer and modality embedding
+        self.vectors = [key for key, feature in ((OBS_STATE, config.robot_state_feature),
+                                                 (OBS_ENV_STATE, config.env_state_feature)) if feature is not None]
+        features = {OBS_STATE: config.robot_state_feature, OBS_ENV_STATE: config.env_state_feature}
+        self.vector_in = nn.ModuleList(nn.Linear(features[key].shape[0], dim) for key in self.vectors)
+        self.vector_embedding = nn.Parameter(torch.randn(len(self.vectors), dim) * 0.02)
         layer = nn.TransformerEncoderLayer(
             dim,
             config.n_heads,
@@ -61,12 +66,15 @@ class ConditionEncoder(nn.Module):
 
     def tokens(self, batch: dict[str, Tensor]) -> Tensor:
         """The condition tokens before the encoder (B, N, dim)."""
-        batch_size = batch[OBS_STATE].shape[0]
-        images = torch.cat([batch[camera] for camera in self.cameras])  # one backbone pass for all views
-        image_tokens = self.tokenizer(images).unflatten(0, (len(self.cameras), batch_size))
-        image_tokens = (image_tokens + self.camera_embedding[:, None]).transpose(0, 1).flatten(1, 2)
-        state_token = self.state_in(batch[OBS_STATE])[:, None] + self.state_embedding
-        return torch.cat([image_tokens, state_token], dim=1)
+        tokens = []
+        if self.cameras:
+            batch_size = batch[self.cameras[0]].shape[0]
+            images = torch.cat([batch[camera] for camera in self.cameras])  # one backbone pass for all views
+            image_tokens = self.tokenizer(images).unflatten(0, (len(self.cameras), batch_size))
+            tokens.append((image_tokens + self.camera_embedding[:, None]).transpose(0, 1).flatten(1, 2))
+        for i, (key, linear) in enumerate(zip(self.vectors, self.vector_in, strict=True)):
+            tokens.append((linear(batch[key]) + self.vector_embedding[i])[:, None])
+        return torch.cat(tokens, dim=1)
 
     def forward(self, batch: dict[str, Tensor]) -> Tensor:
         return self.encoder(self.tokens(batch))
@@ -201,7 +209,8 @@ class DuoCorePolicy(PreTrainedPolicy):
         return self._action_queue.popleft()
 
     def _select_with_rtg(self, batch: dict[str, Tensor], noise: Tensor | None) -> Tensor:
-        batch_size = batch[OBS_STATE].shape[0]
+        key = (self.model.encoder.cameras + self.model.encoder.vectors)[0]
+        batch_size = batch[key].shape[0]
         if len(self._streams) != batch_size:
             self._streams = [self._rtg_stream() for _ in range(batch_size)]
             self._step = 0
@@ -212,7 +221,7 @@ class DuoCorePolicy(PreTrainedPolicy):
                 stream.add_chunk(chunk, observation_time=t, now=t)  # the sim waits for inference
         self._step += 1
         actions = torch.as_tensor(np.stack([s.action(t) for s in self._streams]), dtype=torch.float32)
-        return self._scale_actions(actions.to(batch[OBS_STATE].device), inverse=False)
+        return self._scale_actions(actions.to(batch[key].device), inverse=False)
 
     def _rtg_stream(self) -> RTGActionStream:
         """An RTG stream on the control clock, where no time passes while RTG computes: it plans with

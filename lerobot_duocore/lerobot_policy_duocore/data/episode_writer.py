@@ -30,6 +30,7 @@ class EpisodeWriter:
         use_videos: bool = True,
         resume: bool = False,
         cameras: tuple[str, ...] = cv.CAMERAS,
+        environment_state_names: tuple[str, ...] = (),
     ):
         self.repo_id = repo_id
         self.root = Path(root)
@@ -39,7 +40,7 @@ class EpisodeWriter:
         if exists:
             write_journal.recover(self.root)
             self.dataset = LeRobotDataset.resume(repo_id, root=self.root)
-            expected = dataset_features(cameras, image_size, use_videos)
+            expected = dataset_features(cameras, image_size, use_videos, environment_state_names)
             missing = set(expected) - set(self.dataset.meta.features)
             if missing:
                 raise ValueError(f"{self.root} was recorded with other features (missing {sorted(missing)})")
@@ -47,7 +48,8 @@ class EpisodeWriter:
             if self.root.exists() and any(self.root.iterdir()):
                 raise FileExistsError(f"{self.root} exists and is not a dataset; choose another --root")
             self.dataset = LeRobotDataset.create(
-                repo_id, fps=cv.CONTROL_HZ, features=dataset_features(cameras, image_size, use_videos),
+                repo_id, fps=cv.CONTROL_HZ,
+                features=dataset_features(cameras, image_size, use_videos, environment_state_names),
                 root=self.root, robot_type="astribot_s1", use_videos=use_videos,
             )
 

@@ -14,7 +14,7 @@ from lerobot.configs.policies import PreTrainedConfig
 from lerobot.envs.utils import preprocess_observation
 from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 from lerobot.processor import PolicyProcessorPipeline
-from lerobot.utils.constants import OBS_IMAGES
+from lerobot.utils.constants import OBS_ENV_STATE, OBS_IMAGES
 
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.rtg.config import RTGConfig
@@ -37,7 +37,8 @@ class LeRobotChunkPolicy:
     A call runs the checkpoint's own pipeline: LeRobot's `preprocess_observation`, the saved
     preprocessor, `predict_action_chunk`, and the saved postprocessor's steps before its `rtg` step
     (unnormalize); the caller executes the chunk (through `rtg_stream()`). Cameras and image size
-    come from the policy's input features (`cameras`, `image_size`), the action representation from
+    come from the policy's input features (`cameras`, `image_size`; none: 0), as does whether it
+    observes the task's object state (`environment_state`), the action representation from
     its config (`action_representation`, else the dataset default "ee_delta_ego").
     """
 
@@ -58,6 +59,7 @@ class LeRobotChunkPolicy:
         if len(shapes) > 1 or any(h != w for h, w in shapes):
             raise ValueError(f"the policy's cameras must share one square image size, got {shapes}")
         self.image_size = next(iter(shapes))[0] if shapes else 0
+        self.environment_state = OBS_ENV_STATE in policy.config.input_features
 
     @classmethod
     def from_pretrained(cls, path: str | Path, device: str = "cpu", task: str = "") -> LeRobotChunkPolicy:

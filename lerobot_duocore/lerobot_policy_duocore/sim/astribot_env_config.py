@@ -8,10 +8,11 @@ from dataclasses import dataclass, field
 import gymnasium as gym
 from lerobot.configs import FeatureType, PolicyFeature
 from lerobot.envs.configs import EnvConfig
-from lerobot.utils.constants import ACTION, OBS_IMAGES, OBS_STATE
+from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_IMAGES, OBS_STATE
 
 from astribot_gym import conventions as cv
 from astribot_gym.tasks import TASKS, get_task
+from astribot_gym.tasks.environment_state import state_names
 
 
 def make_task_env(gym_id: str, kwargs: dict) -> gym.Env:
@@ -25,7 +26,8 @@ def make_task_env(gym_id: str, kwargs: dict) -> gym.Env:
 @dataclass
 class AstribotEnvConfig(EnvConfig):
     """One task of the suite, observed as LeRobot expects: `pixels` (camera -> H x W x 3 uint8) ->
-    `observation.images.<camera>`, `agent_pos` -> `observation.state`, and the action of
+    `observation.images.<camera>`, `agent_pos` -> `observation.state`, `environment_state` (the task's
+    object state; `environment_state=False` leaves it out) -> `observation.environment_state`, and the action of
     `action_representation` ("joint" drives the joint-space action mode, the rest the EE mode).
 
     Episodes last `episode_length` control steps (None: the task's time limit); `is_success` comes
@@ -39,6 +41,7 @@ class AstribotEnvConfig(EnvConfig):
     action_representation: str = "ee_delta_ego"
     episode_length: int | None = None
     render_mode: str = "rgb_array"
+    environment_state: bool = True
     features: dict[str, PolicyFeature] = field(default_factory=dict)
     features_map: dict[str, str] = field(default_factory=dict)
 
@@ -51,8 +54,9 @@ class AstribotEnvConfig(EnvConfig):
                 f"{cv.ACTION_REPRESENTATIONS}"
             )
         unknown = set(self.cameras) - set(cv.CAMERAS + cv.OPTIONAL_CAMERAS)
-        if unknown or not self.cameras:
-            raise ValueError(f"cameras must be a non-empty subset of {cv.CAMERAS + cv.OPTIONAL_CAMERAS}")
+        if unknown:
+            raise ValueError(f"cameras must be a subset of {cv.CAMERAS + cv.OPTIONAL_CAMERAS} (empty for a "
+                             f"state-based policy), got unknown {sorted(unknown)}")
         if self.episode_length is None:
             self.episode_length = round(get_task(self.task).episode_seconds * cv.CONTROL_HZ)
         if self.episode_length < 1:
@@ -62,6 +66,8 @@ class AstribotEnvConfig(EnvConfig):
         self.features = {
             ACTION: PolicyFeature(type=FeatureType.ACTION, shape=(action_dim,)),
             "agent_pos": PolicyFeature(type=FeatureType.STATE, shape=(len(cv.STATE_NAMES),)),
+            **({"environment_state": PolicyFeature(type=FeatureType.ENV, shape=(len(state_names(
+                get_task(self.task).environment_state)),))} if self.environment_state else {}),
             **{
                 f"pixels/{camera}": PolicyFeature(
                     type=FeatureType.VISUAL, shape=(self.image_size, self.image_size, 3)
@@ -72,6 +78,7 @@ class AstribotEnvConfig(EnvConfig):
         self.features_map = {
             ACTION: ACTION,
             "agent_pos": OBS_STATE,
+            **({"environment_state": OBS_ENV_STATE} if self.environment_state else {}),
             **{f"pixels/{camera}": f"{OBS_IMAGES}.{camera}" for camera in self.cameras},
         }
 
@@ -92,6 +99,7 @@ class AstribotEnvConfig(EnvConfig):
             "render_mode": self.render_mode,
             "action_mode": "joint" if joint else "ee",
             "max_episode_steps": self.episode_length,
+            "environment_state": self.environment_state,
         }
         if not joint:
             kwargs["action_representation"] = self.action_representation

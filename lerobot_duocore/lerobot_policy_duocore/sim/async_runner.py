@@ -50,11 +50,15 @@ TICK_STEPS = cv.PHYSICS_STEPS_PER_SERVO
 TICK_DT = TICK_STEPS * cv.PHYSICS_DT
 
 
-def make_runner_env(task: str, representation: str, cameras: tuple[str, ...], image_size: int) -> Any:
-    """The task env for 250 Hz servo ticks: the EE modes' IK solves once per tick."""
+def make_runner_env(task: str, representation: str, cameras: tuple[str, ...], image_size: int,
+                    environment_state: bool = False) -> Any:
+    """The task env for 250 Hz servo ticks (the EE modes' IK solves once per tick), observing
+    `cameras` at `image_size` and, if asked, the task's object state."""
     if task not in TASKS:
         raise ValueError(f"unknown task {task!r}; expected one of {sorted(TASKS)}")
-    kwargs: dict[str, Any] = {"cameras": cameras, "image_size": image_size}
+    kwargs: dict[str, Any] = {"cameras": cameras, "environment_state": environment_state}
+    if cameras:
+        kwargs["image_size"] = image_size
     if representation == "joint":
         kwargs["action_mode"] = "joint"
     else:
@@ -78,6 +82,8 @@ class EpisodeResult:
     paused_seconds: float
     dropped_chunks: int
     solver_fallbacks: int
+    max_velocity: float  # largest |command velocity| over the issued 250 Hz targets (blending space)
+    rms_jerk: float  # RMS third difference of the issued targets / tick^3
     recording: RecordedChunkSource | None = field(default=None, repr=False)
     info: dict = field(default_factory=dict, repr=False)  # the env's info at the last evaluation
 
@@ -135,6 +141,7 @@ class AsyncRunner:
         self.policy.reset(seed)
         stream.reset()
         hold = env.hold_action()
+        issued: list[np.ndarray] = []
         executor = stream.executor
         rtg = executor.rtg if isinstance(executor, RTGExecutor) else None
         if rtg is not None:
@@ -169,6 +176,8 @@ class AsyncRunner:
                     pending = _Inference(t, worker.submit(self._infer, observation), time.perf_counter())
                     last_request = t
                 action = stream.action(t + TICK_DT) if stream.started else hold
+                if stream.started:
+                    issued.append(stream.issued)
                 paused += not stream.started or executor.paused(t)
                 env.actuate(action, TICK_STEPS)
                 physics += TICK_STEPS
@@ -189,6 +198,7 @@ class AsyncRunner:
             recording = RecordedChunkSource(np.stack(chunks), np.array(observed_at), np.array(arrived_at),
                                             np.array(limits, dtype=np.float64), stream.initial, stream.fps,
                                             self.period, stream.space.representation)
+        velocity, jerk = motion_statistics(np.array(issued), TICK_DT)
         return EpisodeResult(
             seed=seed, success=success, sim_seconds=t, wall_seconds=time.perf_counter() - wall,
             chunks=len(latencies), observations=observations,
@@ -196,8 +206,18 @@ class AsyncRunner:
             latency_max=float(np.max(latencies)) if latencies else math.nan,
             paused_seconds=float(paused * TICK_DT),
             dropped_chunks=sum(u.dropped for u in updates), solver_fallbacks=sum(bool(u.fallback) for u in updates),
-            recording=recording, info=info,
+            max_velocity=velocity, rms_jerk=jerk, recording=recording, info=info,
         )
+
+
+def motion_statistics(commands: np.ndarray, dt: float) -> tuple[float, float]:
+    """(max |velocity|, RMS jerk) of a (N, D) command stream sampled every `dt` (all dimensions, their
+    own units per second; as `benchmarks/rtg_compare.py` measures open loop); NaN when too short."""
+    if len(commands) < 4:
+        return math.nan, math.nan
+    velocity = np.abs(np.diff(commands, axis=0)).max() / dt
+    jerk = np.diff(commands, n=3, axis=0) / dt**3
+    return float(velocity), float(np.sqrt(np.mean(jerk**2)))
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -229,7 +249,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 def run(args: argparse.Namespace) -> list[EpisodeResult]:
     """Run the episodes `args` asks for; prints a line per episode and writes `--output`."""
     policy = LeRobotChunkPolicy.from_pretrained(args.policy, device=args.device)
-    env = make_runner_env(args.task, policy.representation, policy.cameras, policy.image_size)
+    env = make_runner_env(args.task, policy.representation, policy.cameras, policy.image_size,
+                          policy.environment_state)
     policy.task = env.task_description
     stream = policy.rtg_stream()
     if args.executor != "rtg":

@@ -46,7 +46,8 @@ class PolicyRunner:
 
     def run(self, task: str, seed: int, video: Path | None = None) -> EpisodeOutcome:
         wall = time.perf_counter()
-        env = make_runner_env(task, self.policy.representation, self.policy.cameras, self.policy.image_size)
+        env = make_runner_env(task, self.policy.representation, self.policy.cameras, self.policy.image_size,
+                              self.policy.environment_state)
         recorder = EpisodeVideo(env.model, video) if video is not None else None
         try:
             self.policy.task = env.task_description
@@ -61,7 +62,8 @@ class PolicyRunner:
             result = runner.run_episode(seed, on_evaluate=evaluated)
             extra = {"chunks": result.chunks, "latency_mean": _finite(result.latency_mean),
                      "latency_max": _finite(result.latency_max), "paused_seconds": result.paused_seconds,
-                     "dropped_chunks": result.dropped_chunks, "solver_fallbacks": result.solver_fallbacks}
+                     "dropped_chunks": result.dropped_chunks, "solver_fallbacks": result.solver_fallbacks,
+                     "max_velocity": _finite(result.max_velocity), "rms_jerk": _finite(result.rms_jerk)}
             return outcome_from_info(task, seed, result.info, result.sim_seconds, time.perf_counter() - wall, lift[0],
                                      extra)
         finally:

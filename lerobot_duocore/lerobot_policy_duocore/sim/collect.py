@@ -24,6 +24,7 @@ from tqdm import tqdm
 from astribot_gym.bench.seeds import EVALUATION_SEED_START, check_collection_seeds
 from astribot_gym.recording import record_episode
 from astribot_gym.tasks import TASKS, get_task
+from astribot_gym.tasks.environment_state import state_names
 from lerobot_policy_duocore.data.episode_writer import EpisodeWriter
 
 
@@ -65,7 +66,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
 def collect(args: argparse.Namespace) -> dict[str, int]:
     size = (args.resolution, args.resolution)
-    writer = EpisodeWriter(args.repo_id, args.root, size, args.use_videos, resume=args.resume)
+    names = state_names(get_task(args.task).environment_state)
+    writer = EpisodeWriter(args.repo_id, args.root, size, args.use_videos, resume=args.resume,
+                           environment_state_names=names)
     done = writer.num_episodes
     seeds = writer.recorded_seeds()
     next_seed = max(seeds[-1] + 1, args.seed) if seeds else args.seed

@@ -1,0 +1,120 @@
+"""The learning loop's pieces: the object state recorded with every demonstration and passed to
+`lerobot-eval`, DuoCore's `state` preset (no cameras, two tokens), and `astribot-pipeline` end to end
+at toy scale through the real CLIs (collect, lerobot-train, astribot-bench), resumed."""
+
+from __future__ import annotations
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+from conftest import TINY_REPO, require
+
+require("lerobot_policy_duocore")
+from lerobot.datasets.lerobot_dataset import LeRobotDataset, LeRobotDatasetMetadata  # noqa: E402
+from lerobot.policies.factory import make_policy  # noqa: E402
+from lerobot.utils.constants import OBS_ENV_STATE, OBS_STATE  # noqa: E402
+
+import astribot_gym  # noqa: E402, F401
+from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig  # noqa: E402
+from lerobot_policy_duocore.sim import pipeline  # noqa: E402
+from test_policy import BIN, first_batch, run_cli  # noqa: E402
+
+
+def test_demonstrations_record_the_object_state(tiny_dataset):
+    dataset = LeRobotDataset(TINY_REPO, root=tiny_dataset)
+    feature = dataset.meta.features[OBS_ENV_STATE]
+    assert feature["names"][:3] == ["toy_x", "toy_y", "toy_z"] and tuple(feature["shape"]) == (9,)
+    frame = dataset[0]
+    env = gym.make("Astribot/ThrowToy-v0", cameras=(), environment_state=True)
+    obs, _ = env.reset(seed=int(frame["episode_seed"]))
+    np.testing.assert_allclose(frame[OBS_ENV_STATE].numpy(), obs["environment_state"], atol=1e-6)
+    env.close()
+
+
+def test_the_state_preset_sees_no_camera_and_two_tokens(tiny_dataset):
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
+    config = DuoCoreConfig(preset="state", device="cpu")
+    policy = make_policy(config, ds_meta=meta)
+    assert not config.image_features and config.n_condition_tokens == 2
+    assert set(config.input_features) == {OBS_STATE, OBS_ENV_STATE}
+    assert not hasattr(policy.model.encoder, "tokenizer")
+    with pytest.raises(ValueError, match="not in the dataset"):
+        make_policy(DuoCoreConfig(preset="cpu", cameras=["nope"], device="cpu"), ds_meta=meta)
+    from lerobot.datasets.factory import resolve_delta_timestamps
+
+    batch = first_batch(LeRobotDataset(TINY_REPO, root=tiny_dataset,
+                                       delta_timestamps=resolve_delta_timestamps(config, meta)))
+    loss, _ = policy.forward({k: v for k, v in batch.items() if isinstance(v, torch.Tensor)})
+    assert torch.isfinite(loss)
+
+
+def test_the_pipeline_collects_trains_evaluates_and_resumes(tmp_path, capsys):
+    args = ["--task", "ThrowToy", "--preset", "state", "--episodes", "2", "--steps", "4", "--save-freq", "2",
+            "--batch-size", "8", "--trials", "1", "--out", str(tmp_path)]
+    report = pipeline.run(pipeline.parse_args(args))
+    run_dir = tmp_path / "ThrowToy" / "state"
+    assert report["dataset"]["episodes"] == 2 and report["training"]["steps"] == 4
+    assert report["results"]["overall"]["n"] == 1 and (run_dir / "loss.png").stat().st_size > 5_000
+    assert "throw the toy far away" in (run_dir / "report.md").read_text()
+    state_only = LeRobotDatasetMetadata("astribot/ThrowToy-state", root=tmp_path / "ThrowToy" / "dataset_64px_state")
+    assert not state_only.video_keys and OBS_ENV_STATE in state_only.features
+    capsys.readouterr()
+
+    again = pipeline.run(pipeline.parse_args([*args[:7], "6", *args[8:]]))  # two more steps
+    out = capsys.readouterr().out
+    assert "2 demonstrations, reused" in out and "resuming" in out and again["training"]["steps"] == 6
+
+    # lerobot-eval passes the object state to the policy (a state-only checkpoint needs nothing else)
+    evaluation = tmp_path / "eval"
+    run_cli([str(BIN / "lerobot-eval"), f"--policy.path={again['training']['checkpoint']}", "--env.type=astribot",
+             "--env.task=ThrowToy", "--env.cameras=[]", "--env.episode_length=8", "--eval.n_episodes=1",
+             "--eval.batch_size=1", "--policy.device=cpu", f"--output_dir={evaluation}"])
+    assert json.loads((evaluation / "eval_info.json").read_text())["overall"]["n_episodes"] == 1
+
+
+def test_duocore_trains_under_ddp_with_two_accelerate_processes(tiny_dataset, tmp_path):
+    """LeRobot's multi-GPU path (`accelerate launch`), here 2 CPU processes (gloo) for 3 steps."""
+    out = tmp_path / "ddp"
+    run_cli([str(BIN / "accelerate"), "launch", "--cpu", "--num_processes=2", "--num_machines=1",
+             "--mixed_precision=no", "--dynamo_backend=no", str(BIN / "lerobot-train"), "--policy.type=duocore",
+             "--policy.preset=state", f"--dataset.repo_id={TINY_REPO}", f"--dataset.root={tiny_dataset}",
+             "--policy.push_to_hub=false", "--policy.device=cpu", "--steps=3", "--batch_size=4", "--num_workers=0",
+             "--save_freq=3", f"--output_dir={out}", "--wandb.enable=false"])
+    checkpoint = out / "checkpoints" / "last" / "pretrained_model"
+    assert json.loads((checkpoint / "config.json").read_text())["preset"] == "state"
+    assert json.loads((out / "checkpoints" / "last" / "training_state" / "training_step.json").read_text())["step"] == 3
+
+
+@pytest.mark.parametrize("representation", ["ee_delta_ego", "ee_abs"])
+def test_a_demos_own_chunks_through_rtg_reproduce_its_success(tiny_dataset, representation):
+    """The deployment path alone, with a perfect policy: at each observation the demonstration's own
+    next 32 actions, arriving 50 ms late, executed by RTG at 250 Hz from the demo's seed. What a trained
+    policy fails beyond this is learning, not execution."""
+    from lerobot_policy_duocore.execution.action_stream import RTGActionStream
+    from lerobot_policy_duocore.rtg.config import RTGConfig
+    from lerobot_policy_duocore.sim import replay
+    from lerobot_policy_duocore.sim.async_runner import AsyncRunner, make_runner_env
+
+    _, episodes = replay.load_episodes(TINY_REPO, tiny_dataset, representation)
+    episode = episodes[0]
+    env = make_runner_env("ThrowToy", representation, (), 0)
+
+    class DemoChunks:
+        def __init__(self):
+            self.representation = representation
+
+        def reset(self, seed=None):
+            pass
+
+        def __call__(self, observation):
+            start = min(int(round(env.data.time * 20)), len(episode["actions"]) - 1)
+            chunk = episode["actions"][start : start + 32]
+            return np.concatenate([chunk, np.repeat(chunk[-1:], 32 - len(chunk), axis=0)]).astype(np.float64)
+
+    result = AsyncRunner(env, DemoChunks(), RTGActionStream(RTGConfig(), representation), latency=0.05).run_episode(
+        episode["seed"])
+    env.close()
+    assert result.success, result.info["conditions"]
