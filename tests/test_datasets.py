@@ -22,6 +22,7 @@ from astribot_gym import conventions as cv  # noqa: E402
 from astribot_gym.recording import ACTION_COLUMNS, dataset_features, record_episode  # noqa: E402
 from astribot_gym.tasks import get_task  # noqa: E402
 from lerobot_policy_duocore.data import write_journal  # noqa: E402
+from astribot_gym.tasks.environment_state import state_names  # noqa: E402
 from lerobot_policy_duocore.data.episode_writer import EpisodeWriter  # noqa: E402
 from lerobot_policy_duocore.sim import collect, replay  # noqa: E402
 
@@ -120,7 +121,8 @@ def test_a_write_interrupted_anywhere_is_undone(tmp_path, monkeypatch):
     that episode: recovery brings back a dataset that loads with the earlier ones."""
     root = tmp_path / "ThrowToy"
     records = [record_episode("ThrowToy", seed=s, image_size=(32, 32)) for s in (0, 1)]
-    writer = EpisodeWriter(REPO, root, (32, 32))
+    names = state_names(get_task("ThrowToy").environment_state)
+    writer = EpisodeWriter(REPO, root, (32, 32), environment_state_names=names)
     writer.write(records[0])
 
     def crash(self):
@@ -134,7 +136,7 @@ def test_a_write_interrupted_anywhere_is_undone(tmp_path, monkeypatch):
     assert write_journal.recover(root)
     ds = LeRobotDataset(REPO, root=root)
     assert ds.num_episodes == 1 and ds[len(ds) - 1]["episode_index"] == 0
-    writer = EpisodeWriter(REPO, root, (32, 32), resume=True)
+    writer = EpisodeWriter(REPO, root, (32, 32), resume=True, environment_state_names=names)
     writer.write(records[1])
     writer.close()
     assert LeRobotDataset(REPO, root=root).num_episodes == 2

@@ -20,6 +20,9 @@ class EpisodeWriter:
     to the episode being recorded, and `write_journal` makes each write all-or-nothing: a crash in the
     middle of one is undone when the dataset is opened again (`resume=True` does it; so does
     `write_journal.recover(root)`).
+
+    `environment_state_names` (the task's, `astribot_gym.tasks.environment_state.state_names`) add
+    the `observation.environment_state` feature the recorder's frames carry.
     """
 
     def __init__(
