@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Any
 
 import gymnasium as gym
 
@@ -16,9 +15,6 @@ from astribot_gym.bench.outcome import EpisodeOutcome, outcome_from_info
 class ExpertRunner:
     """Runs a task's scripted expert for one trial, in a fresh env (so a trial's result depends on
     its seed alone, not on which trials a worker ran before)."""
-
-    def describe(self) -> dict[str, Any]:
-        return {"agent": "scripted expert", "demos": None}
 
     def run(self, task: str, seed: int, video: Path | None = None) -> EpisodeOutcome:
         wall = time.perf_counter()

@@ -18,7 +18,6 @@ EXECUTIONS = {"rtg": "rtg", "sync": "synchronous", "naive": "naive", "ensemble":
 
 
 class EpisodeRunner(Protocol):
-    def describe(self) -> dict[str, Any]: ...
     def run(self, task: str, seed: int, video: Path | None = None) -> EpisodeOutcome: ...
 
 

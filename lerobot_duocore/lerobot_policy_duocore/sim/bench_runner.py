@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import time
 from pathlib import Path
-from typing import Any
 
 from astribot_gym.bench.episode_video import EpisodeVideo
 from astribot_gym.bench.outcome import EpisodeOutcome, outcome_from_info
@@ -32,10 +31,6 @@ class PolicyRunner:
             raise ValueError(f"unknown execution {execution!r}; expected one of {EXECUTOR_KINDS}")
         self.policy = LeRobotChunkPolicy.from_pretrained(path, device=device)
         self.execution, self.latency = execution, latency
-
-    def describe(self) -> dict[str, Any]:
-        return {"agent": type(self.policy.policy).__name__, "representation": self.policy.representation,
-                "cameras": list(self.policy.cameras), "image_size": self.policy.image_size}
 
     def _stream(self) -> ActionStream:
         stream = self.policy.rtg_stream()

@@ -128,7 +128,7 @@ def state_only_dataset(source: Path, target: Path, repo_id: str) -> Path:
 
 def train_command(args: argparse.Namespace, dataset: Path, repo_id: str, out: Path) -> list[str]:
     """The `lerobot-train` arguments of a fresh run."""
-    return [f"--policy.type=duocore", f"--policy.preset={args.preset}", f"--dataset.repo_id={repo_id}",
+    return ["--policy.type=duocore", f"--policy.preset={args.preset}", f"--dataset.repo_id={repo_id}",
             f"--dataset.root={dataset}", f"--output_dir={out}", f"--steps={args.steps}",
             f"--batch_size={args.batch_size}", f"--save_freq={args.save_freq}", "--log_freq=50",
             f"--policy.device={args.device}", "--policy.push_to_hub=false", "--wandb.enable=false",
