@@ -112,6 +112,8 @@ def test_config_rejects_bad_values():
         DuoCoreConfig(device="cpu", n_action_steps=40)
     with pytest.raises(ValueError, match="inference_scheduler"):
         DuoCoreConfig(device="cpu", inference_scheduler="Euler")
+    with pytest.raises(ValueError, match="prediction_type"):
+        DuoCoreConfig(device="cpu", prediction_type="v_prediction")
     config = DuoCoreConfig(device="cpu", input_features={}, output_features={})
     with pytest.raises(ValueError, match="camera"):
         config.validate_features()
@@ -159,11 +161,14 @@ def test_select_action_and_chunk_contract(tiny_dataset):
     assert post(actions[0]).shape == (2, 29)  # unnormalized to the action's units
 
 
-def test_training_overfits_a_tiny_batch(tiny_dataset):
-    """The epsilon-prediction loss on a fixed batch (same noise and diffusion steps before and after)
-    falls more than 10x in 600 AdamW steps."""
+@pytest.mark.parametrize("prediction_type", ["epsilon", "sample"])
+def test_training_overfits_a_tiny_batch(tiny_dataset, prediction_type):
+    """The denoising loss on a fixed batch (same noise and diffusion steps before and after) falls
+    more than 10x in 600 AdamW steps. With sample prediction (the CPU presets') the sampled chunks
+    then reproduce the batch's targets; epsilon prediction needs far longer for that (measured: mean
+    error 0.43 here after these steps, against 0.009)."""
     torch.manual_seed(0)
-    policy, pre, _, dataset = from_dataset(tiny_dataset)
+    policy, pre, _, dataset = from_dataset(tiny_dataset, prediction_type=prediction_type)
     batch = pre(first_batch(dataset))
 
     def fixed_loss() -> float:
@@ -185,6 +190,9 @@ def test_training_overfits_a_tiny_batch(tiny_dataset):
         optimizer.step()
     policy.eval()
     assert fixed_loss() < before / 10
+    if prediction_type == "sample":
+        error = (policy.predict_action_chunk(batch) - batch["action"]).abs()[~batch["action_is_pad"]]
+        assert error.mean() < 0.05  # normalized units: actions span [-1, 1]
 
 
 def test_checkpoint_reloads_to_identical_outputs(tiny_dataset, tmp_path):

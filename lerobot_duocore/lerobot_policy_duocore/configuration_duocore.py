@@ -20,7 +20,10 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: images (16 tokens per camera), a narrower, shallower transformer, for training and tests on a CPU.
 #: Both see the cameras and the robot state, as the paper's policy does. "state": no cameras; the
 #: robot state and the task's privileged object state (`observation.environment_state`), two tokens,
-#: for fast CPU training of a state-based policy.
+#: for fast CPU training of a state-based policy. The CPU presets predict the clean chunk ("sample"),
+#: which fits in far fewer steps: measured on 74 ThrowToy demos, state preset, 1500 steps, the chunk
+#: error (normalized units) was 0.03-0.05 per arm against 0.34-0.51 with epsilon prediction; "paper"
+#: keeps Diffusion Policy's epsilon prediction for long GPU runs.
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
         "cameras": None,
@@ -31,6 +34,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "dim_feedforward": 1536,
         "n_encoder_layers": 4,
         "n_decoder_layers": 3,
+        "prediction_type": "epsilon",
     },
     "cpu": {
         "cameras": None,
@@ -41,6 +45,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "dim_feedforward": 512,
         "n_encoder_layers": 2,
         "n_decoder_layers": 2,
+        "prediction_type": "sample",
     },
     "state": {
         "cameras": [],
@@ -51,6 +56,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "dim_feedforward": 512,
         "n_encoder_layers": 2,
         "n_decoder_layers": 3,
+        "prediction_type": "sample",
     },
 }
 
@@ -58,6 +64,7 @@ PRESETS: dict[str, dict[str, object]] = {
 BACKBONE_STRIDE = 32
 BACKBONE_CHANNELS = 512
 INFERENCE_SCHEDULERS = ("DDIM", "DDPM")
+PREDICTION_TYPES = ("epsilon", "sample")
 
 
 @PreTrainedConfig.register_subclass("duocore")
@@ -74,8 +81,9 @@ class DuoCoreConfig(PreTrainedConfig):
     token with its own modality embedding. All tokens go through a transformer encoder. The denoiser embeds the noisy action
     chunk linearly, adds a fixed sinusoidal timestep embedding per chunk position and the embedded
     diffusion step, and runs a transformer decoder that cross-attends to the encoded tokens; a
-    linear layer maps back to the action dimension. Training: DDPM with epsilon-prediction MSE.
-    Inference: DDIM or DDPM with `num_inference_steps` steps.
+    linear layer maps back to the action dimension. Training: DDPM, MSE against the added noise
+    (epsilon prediction) or the clean chunk (sample prediction). Inference: DDIM or DDPM with
+    `num_inference_steps` steps.
 
     Input and size fields left at None are filled from `PRESETS[preset]`; explicit values win.
 
@@ -95,6 +103,7 @@ class DuoCoreConfig(PreTrainedConfig):
         dim_model / n_heads / dim_feedforward / n_encoder_layers / n_decoder_layers / dropout:
             transformer sizes.
         num_train_timesteps / beta_schedule / beta_start / beta_end: the DDPM noise schedule.
+        prediction_type: what the denoiser predicts, "epsilon" (the noise) or "sample" (the clean chunk).
         clip_sample / clip_sample_range: clip the denoised chunk (actions are normalized to [-1, 1]).
         inference_scheduler / num_inference_steps: the sampler used by `predict_action_chunk`.
         do_mask_loss_for_padding: leave out the copy-padded steps past an episode's end.
@@ -138,6 +147,7 @@ class DuoCoreConfig(PreTrainedConfig):
     beta_schedule: str = "squaredcos_cap_v2"
     beta_start: float = 0.0001
     beta_end: float = 0.02
+    prediction_type: str | None = None
     clip_sample: bool = True
     clip_sample_range: float = 1.0
     inference_scheduler: str = "DDIM"
@@ -182,6 +192,8 @@ class DuoCoreConfig(PreTrainedConfig):
             raise ValueError(
                 f"unknown inference_scheduler {self.inference_scheduler!r}; expected one of {INFERENCE_SCHEDULERS}"
             )
+        if self.prediction_type not in PREDICTION_TYPES:
+            raise ValueError(f"unknown prediction_type {self.prediction_type!r}; expected one of {PREDICTION_TYPES}")
         if self.rtg.fps != CONTROL_HZ:
             raise ValueError(f"rtg.fps must be the control rate {CONTROL_HZ} Hz, got {self.rtg.fps}")
         if not 1 <= self.num_inference_steps <= self.num_train_timesteps:

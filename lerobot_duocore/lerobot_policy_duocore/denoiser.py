@@ -66,7 +66,8 @@ class DecoderLayer(nn.Module):
 
 
 class ActionDenoiser(nn.Module):
-    r"""Predicts the noise :math:`\epsilon` in a noisy action chunk, given encoded condition tokens.
+    r"""Predicts the noise :math:`\epsilon` in a noisy action chunk, or the clean chunk (the config's
+    `prediction_type`), given encoded condition tokens.
 
     query_i = W_in a_i + PE(i) + MLP(PE(k))  for chunk position i and diffusion step k;
     then `DecoderLayer`s (self-attention over the chunk, cross-attention to the condition tokens,

@@ -104,18 +104,20 @@ class DuoCoreModel(nn.Module):
             beta_end=config.beta_end,
             clip_sample=config.clip_sample,
             clip_sample_range=config.clip_sample_range,
-            prediction_type="epsilon",
+            prediction_type=config.prediction_type,
         )
         self.train_scheduler = DDPMScheduler(**schedule)
         self.sampler = (DDIMScheduler if config.inference_scheduler == "DDIM" else DDPMScheduler)(**schedule)
 
     def loss(self, batch: dict[str, Tensor], target: Tensor, is_pad: Tensor | None) -> Tensor:
-        """Epsilon-prediction MSE on a (B, T, A) normalized target chunk."""
+        """Denoising MSE on a (B, T, A) normalized target chunk: against the added noise
+        (`prediction_type="epsilon"`) or the clean chunk ("sample")."""
         memory = self.denoiser.memory(self.encoder(batch))
         noise = torch.randn_like(target)
         steps = torch.randint(0, self.config.num_train_timesteps, (target.shape[0],), device=target.device)
         noisy = self.train_scheduler.add_noise(target, noise, steps)
-        error = F.mse_loss(self.denoiser(noisy, steps, memory), noise, reduction="none")
+        goal = noise if self.config.prediction_type == "epsilon" else target
+        error = F.mse_loss(self.denoiser(noisy, steps, memory), goal, reduction="none")
         if is_pad is None:
             return error.mean()
         keep = (~is_pad)[..., None].expand_as(error)
@@ -246,7 +248,7 @@ class DuoCorePolicy(PreTrainedPolicy):
         return step(create_transition(action=actions))[TransitionKey.ACTION]
 
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict]:
-        """Training loss (epsilon MSE) of a batch."""
+        """Training loss (the denoising MSE, `DuoCoreModel.loss`) of a batch."""
         is_pad = batch.get(f"{ACTION}_is_pad") if self.config.do_mask_loss_for_padding else None
         if self.config.action_column == ACTION:
             target = batch[ACTION]
