@@ -12,6 +12,7 @@ from conftest import require
 require("lerobot_policy_duocore")
 import astribot_gym  # noqa: E402, F401
 from astribot_gym import conventions as cv  # noqa: E402
+from astribot_gym.bench.seeds import evaluation_seeds  # noqa: E402
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy  # noqa: E402
 
 CHECKPOINTS = Path(__file__).resolve().parents[1] / "benchmarks" / "checkpoints"
@@ -22,16 +23,15 @@ def test_the_throw_toy_state_checkpoint_reaches_above_the_toy():
     assert policy.representation == "ee_abs" and policy.cameras == () and policy.environment_state
     env = gym.make("Astribot/ThrowToy-v0", cameras=(), action_mode="ee", action_representation="ee_abs",
                    environment_state=True)
-    hand = slice(cv.STATE_NAMES.index("ee_right_x"), cv.STATE_NAMES.index("ee_right_x") + 3)
     start, end = [], []
-    for seed in range(1_000_000, 1_000_005):  # evaluation seeds: no demonstration started here
+    for seed in evaluation_seeds(5):  # no demonstration started here
         obs, _ = env.reset(seed=seed)
         policy.reset(seed=0)
         chunk = policy(obs)
         assert chunk.shape == (32, 29) and np.isfinite(chunk).all()
         toy = obs["environment_state"][:3]  # the toy's position in the base frame
         target = chunk[-1, cv.EE_ACTION_SLICES["ee_right"]][:3]  # the right hand's target 1.6 s ahead
-        start.append(np.linalg.norm((obs["agent_pos"][hand] - toy)[:2]))
+        start.append(np.linalg.norm((obs["agent_pos"][cv.STATE_SLICES["ee_right"]][:3] - toy)[:2]))
         end.append(np.linalg.norm((target - toy)[:2]))
         assert 0.1 < target[2] - toy[2] < 0.3  # above the toy, ready to descend onto it
     env.close()
