@@ -151,3 +151,27 @@ def test_step_guard_checks_only_what_can_break_and_agrees_with_checking_every_pa
         assert guard.step_fraction(ik.configuration.data, dq, limit.distances) == expected
         shortened += expected < 1.0
     assert shortened > 0
+
+
+def test_direct_daqp_solves_what_qpsolvers_solves():
+    """The IK's direct DAQP call (box as simple bounds, unbounded slack included) returns qpsolvers'
+    DAQP solution, and None where the QP is infeasible."""
+    from astribot_gym.wbc.whole_body_ik import _solve_daqp
+
+    rng = np.random.default_rng(0)
+    n, m = 12, 20
+    for _ in range(50):
+        a = rng.normal(size=(n, n))
+        P, c = a @ a.T + 0.1 * np.eye(n), rng.normal(size=n)
+        G, h = rng.normal(size=(m, n)), rng.uniform(-0.2, 1.0, m)
+        lb, ub = -rng.uniform(0.1, 1.0, n), rng.uniform(0.1, 1.0, n)
+        ub[: n // 3] = np.inf  # slack variables have no upper bound
+        expected = qpsolvers.solve_qp(P, c, G, h, lb=lb, ub=ub, solver="daqp")
+        got = _solve_daqp(P, c, G, h, lb, ub)
+        if expected is None:
+            assert got is None
+        else:
+            np.testing.assert_allclose(got, expected, atol=1e-9)
+    h_infeasible = np.full(m, -1000.0)  # G_pos x >= -sum(G_pos) > -1000 for x in the box
+    G_pos = np.abs(G) + 1.0
+    assert _solve_daqp(P, c, G_pos, h_infeasible, -np.ones(n), np.ones(n)) is None

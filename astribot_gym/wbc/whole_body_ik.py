@@ -6,6 +6,7 @@ from collections.abc import Mapping
 
 import warnings
 
+import daqp
 import mink
 import mujoco
 import numpy as np
@@ -63,8 +64,9 @@ class WholeBodyIK:
     subject to the joint range, velocity (fact-table) and acceleration limits (`JointBoxLimit`: the
     QP's variable bounds), collision avoidance between the arm, torso, head and base geoms
     (`CollisionLimit`) and between the arms and the floor (mink's), and `ComTippingLimit`. Base pose
-    and fingers are frozen at their given values, so the QP is reduced to the 20 free DoF before
-    qpsolvers solves it; general rows that no step within the bounds can violate are dropped.
+    and fingers are frozen at their given values, so the QP is reduced to the 20 free DoF before DAQP
+    (called directly) or another qpsolvers backend solves it; general rows that no step within the
+    bounds can violate are dropped.
     Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
     harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
     limit needs brake harder; if that fails too, the step returns zero velocity (hold) and counts a
@@ -210,11 +212,32 @@ class WholeBodyIK:
             G = np.block([[G, np.zeros((len(G), n))], [eye, -eye], [-eye, -eye]])
             h = np.concatenate([h, acc_ub, -acc_lb])
             lb, ub = np.concatenate([lb, np.zeros(n)]), np.concatenate([ub, np.full(n, np.inf)])
-        if self._sparse:
-            P, G = sparse.csc_matrix(P), sparse.csc_matrix(G)
-        reduced = qpsolvers.Problem(P, c, G, h, lb=lb, ub=ub)
-        with warnings.catch_warnings(action="ignore"):  # an infeasible attempt is expected and handled
-            result = qpsolvers.solve_problem(reduced, solver=self.config.solver)
-        if not result.found or result.x is None or not np.isfinite(result.x).all():
+        if self.config.solver == "daqp":
+            x = _solve_daqp(P, c, G, h, lb, ub)
+        else:
+            if self._sparse:
+                P, G = sparse.csc_matrix(P), sparse.csc_matrix(G)
+            reduced = qpsolvers.Problem(P, c, G, h, lb=lb, ub=ub)
+            with warnings.catch_warnings(action="ignore"):  # an infeasible attempt is expected and handled
+                result = qpsolvers.solve_problem(reduced, solver=self.config.solver)
+            x = result.x if result.found else None
+        if x is None or not np.isfinite(x).all():
             return None
-        return result.x[:n]
+        return x[:n]
+
+
+#: DAQP's "no bound".
+_DAQP_INF = 1e30
+
+
+def _solve_daqp(P: np.ndarray, c: np.ndarray, G: np.ndarray, h: np.ndarray, lb: np.ndarray,
+                ub: np.ndarray) -> np.ndarray | None:
+    """min 1/2 x^T P x + c^T x  s.t.  G x <= h,  lb <= x <= ub, by DAQP called directly: the box as its
+    simple bounds (its first len(x) bound rows), G as its general rows. The same solve qpsolvers makes,
+    without its checks and copies (measured about 45 us of 120 us for this QP's size); None if DAQP
+    reports no solution."""
+    upper = np.concatenate([np.minimum(ub, _DAQP_INF), h])
+    lower = np.concatenate([np.maximum(lb, -_DAQP_INF), np.full(len(h), -_DAQP_INF)])
+    x, _, exitflag, _ = daqp.solve(np.ascontiguousarray(P), c, np.ascontiguousarray(G), upper, lower,
+                                   np.zeros(len(upper), dtype=np.intc))
+    return x if exitflag > 0 else None
