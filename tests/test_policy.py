@@ -254,7 +254,8 @@ def test_select_action_executes_chunks_through_rtg_within_its_limits(tiny_datase
 
 @pytest.mark.parametrize("representation", ["joint", "ee_abs"])
 def test_other_representations_train_on_their_dataset_column(tiny_dataset, representation):
-    """The targets are the chunks of the chosen column, exactly as LeRobot's loader would chunk it."""
+    """The targets are the chunks of the chosen column and their padding, exactly as LeRobot's loader
+    would chunk it; the loader itself then chunks nothing."""
     policy, pre, post, _ = from_dataset(tiny_dataset, action_representation=representation)
     column = policy.config.action_column
     dims = len(cv.JOINT_ACTION_NAMES if representation == "joint" else cv.EE_ACTION_NAMES)
@@ -265,7 +266,10 @@ def test_other_representations_train_on_their_dataset_column(tiny_dataset, repre
     )
     frames = [0, 50, len(reference) - 3]  # one chunk padded past the episode's end
     items = [reference[i] for i in frames]
-    got = policy.targets(torch.tensor([item["index"] for item in items]))
+    got, is_pad = policy.targets(torch.tensor([item["index"] for item in items]))
+    torch.testing.assert_close(is_pad, torch.stack([item[f"{column}_is_pad"] for item in items]))
+    assert is_pad[-1].any() and not is_pad[0].any()
+    assert resolve_delta_timestamps(policy.config, meta) is None
     raw = torch.stack([item[column] for item in items])
     low, high = (torch.as_tensor(meta.stats[column][k], dtype=torch.float32) for k in ("min", "max"))
     expected = (raw - low) / (high - low + 1e-8) * 2 - 1  # LeRobot's MIN_MAX normalization

@@ -267,8 +267,10 @@ class DuoCoreConfig(PreTrainedConfig):
         return None
 
     @property
-    def action_delta_indices(self) -> list[int]:
-        return list(range(self.chunk_size))
+    def action_delta_indices(self) -> list[int] | None:
+        """The loader chunks `action` for the paper's representation; any other column's chunks (and
+        their padding) the policy gathers itself (`ActionTargets`), so the loader chunks nothing."""
+        return list(range(self.chunk_size)) if self.action_column == ACTION else None
 
     @property
     def reward_delta_indices(self) -> None:

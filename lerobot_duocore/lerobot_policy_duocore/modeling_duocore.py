@@ -146,8 +146,9 @@ class DuoCorePolicy(PreTrainedPolicy):
     and `observation.state`; output: chunks of the configured action representation, normalized (the
     postprocessor unnormalizes).
 
-    For a representation other than the dataset's `action` column, training targets come from that
-    column through `ActionTargets` (built from `dataset_meta`, which `lerobot-train` passes).
+    For a representation other than the dataset's `action` column, training targets and their padding
+    mask come from that column through `ActionTargets` (built from `dataset_meta`, which `lerobot-train`
+    passes); the loader then chunks nothing.
 
     With `use_rtg`, `select_action` executes chunks through RTG (one `RTGActionStream` per batch row,
     on the control clock: step k is at k / fps): a chunk is predicted every `n_action_steps` steps
@@ -249,17 +250,16 @@ class DuoCorePolicy(PreTrainedPolicy):
 
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict]:
         """Training loss (the denoising MSE, `DuoCoreModel.loss`) of a batch."""
-        is_pad = batch.get(f"{ACTION}_is_pad") if self.config.do_mask_loss_for_padding else None
         if self.config.action_column == ACTION:
-            target = batch[ACTION]
+            target, is_pad = batch[ACTION], batch.get(f"{ACTION}_is_pad")
         elif self.targets is not None:
             if "index" not in batch:
                 raise KeyError("training on a non-default action column needs the batch's frame 'index'")
-            target = self.targets(batch["index"])
+            target, is_pad = self.targets(batch["index"])
         else:
             raise RuntimeError(
                 f"training on {self.config.action_column!r} needs the dataset: build the policy with "
                 "dataset_meta (lerobot-train does)"
             )
-        loss = self.model.loss(batch, target, is_pad)
+        loss = self.model.loss(batch, target, is_pad if self.config.do_mask_loss_for_padding else None)
         return loss, {"loss": loss.item()}

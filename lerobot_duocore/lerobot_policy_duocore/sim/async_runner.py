@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import time
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor, wait
@@ -248,6 +249,11 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
 def run(args: argparse.Namespace) -> list[EpisodeResult]:
     """Run the episodes `args` asks for; prints a line per episode and writes `--output`."""
+    import torch
+
+    # One core stays with the sim and servo loop: torch's default (a thread per core) contends with it
+    # and measured 380 ms per state-preset inference on 2 cores, against about 140 ms in one thread.
+    torch.set_num_threads(max(1, (os.cpu_count() or 1) - 1))
     policy = LeRobotChunkPolicy.from_pretrained(args.policy, device=args.device)
     env = make_runner_env(args.task, policy.representation, policy.cameras, policy.image_size,
                           policy.environment_state)

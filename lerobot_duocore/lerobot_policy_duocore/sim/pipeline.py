@@ -54,9 +54,9 @@ class PipelinePreset:
 #: The `state` preset learns absolute end-effector targets (`ee_abs`). Measured on ThrowToy (74 demos,
 #: 1500 steps, a demo's own seed): the paper's per-step ego deltas, whose small errors the controller
 #: integrates into the hand target, brought the hand down 13-17 cm beside the toy; absolute targets
-#: 1-3 cm. 3000 steps take about 26 minutes here (README).
+#: 1-3 cm. 6000 steps take about 25 minutes here (README).
 PIPELINE_PRESETS = {
-    "state": PipelinePreset(resolution=64, steps=3000, batch_size=64, device="cpu", state_only=True,
+    "state": PipelinePreset(resolution=64, steps=6000, batch_size=64, device="cpu", state_only=True,
                             train_args=("--policy.action_representation=ee_abs", "--policy.optimizer_lr=5e-4",
                                         "--policy.scheduler_warmup_steps=200")),
     "cpu": PipelinePreset(resolution=112, steps=20000, batch_size=16, device="cpu"),
