@@ -39,6 +39,9 @@ def test_the_state_preset_sees_no_camera_and_two_tokens(tiny_dataset):
     config = DuoCoreConfig(preset="state", device="cpu")
     policy = make_policy(config, ds_meta=meta)
     assert not config.image_features and config.n_condition_tokens == 2
+    # the recipe of the README's results: absolute EE targets, lr 5e-4 after 200 warm-up steps
+    assert (config.action_representation, config.optimizer_lr, config.scheduler_warmup_steps) == ("ee_abs", 5e-4, 200)
+    assert DuoCoreConfig(preset="state", device="cpu", optimizer_lr=1e-3).optimizer_lr == 1e-3  # explicit wins
     assert set(config.input_features) == {OBS_STATE, OBS_ENV_STATE}
     assert not hasattr(policy.model.encoder, "tokenizer")
     with pytest.raises(ValueError, match="not in the dataset"):

@@ -25,14 +25,14 @@ def test_a_state_policy_fitted_to_two_demos_solves_their_seed(tiny_dataset, tmp_
     root = pipeline.state_only_dataset(tiny_dataset, tmp_path / "state", TINY_REPO)
     repo = f"{TINY_REPO}-state"
     meta = LeRobotDatasetMetadata(repo, root=root)
-    config = DuoCoreConfig(preset="state", device="cpu", action_representation="ee_abs")
+    config = DuoCoreConfig(preset="state", device="cpu")
     torch.manual_seed(0)
     policy = make_policy(config, ds_meta=meta)
     pre, post = make_pre_post_processors(config, dataset_stats=meta.stats)
     dataset = LeRobotDataset(repo, root=root, delta_timestamps=resolve_delta_timestamps(config, meta))
     frames = [pre(b) for b in torch.utils.data.DataLoader(dataset, batch_size=len(dataset))][0]
     frames = {k: v for k, v in frames.items() if isinstance(v, torch.Tensor)}
-    optimizer = torch.optim.AdamW(policy.parameters(), lr=5e-4, weight_decay=1e-4)
+    optimizer = torch.optim.AdamW(policy.parameters(), lr=config.optimizer_lr, weight_decay=config.optimizer_weight_decay)
     policy.train()
     for _ in range(STEPS):
         index = torch.randint(0, len(frames["index"]), (64,))

@@ -48,9 +48,17 @@ def test_same_seed_same_episode_and_different_seeds_differ(name):
 
 
 def test_randomization_stays_in_the_ranges_each_task_declares():
-    from astribot_gym.tasks import store_cat_food, throw_toy
+    from astribot_gym.tasks import organize_shoes, store_cat_food, throw_toy
+
+    def shoes(env):
+        left, right = (env.ctx.position(s) for s in organize_shoes.SHOES)
+        return {"pair_x": (left[0] + right[0]) / 2, "pair_y": (left[1] + right[1]) / 2,
+                "spacing": left[1] - right[1], "left_yaw": _yaw(env.ctx.rotation("shoe_left")),
+                "right_yaw": _yaw(env.ctx.rotation("shoe_right")), "rack_x": env.ctx.position("rack")[0],
+                "rack_y": env.ctx.position("rack")[1], "rack_yaw": _yaw(env.ctx.rotation("rack"))}
 
     readers = {
+        "OrganizeShoes": (organize_shoes.RANGES, shoes),
         "StoreCatFood": (store_cat_food.RANGES, lambda env: {
             "bag_x": env.ctx.position("cat_food")[0], "bag_y": env.ctx.position("cat_food")[1],
             "bag_yaw": _yaw(env.ctx.rotation("cat_food")),
@@ -347,3 +355,117 @@ def test_store_needs_both_arms_and_fails_a_one_armed_carry(cat_food):
     assert P.HandsOn("cat_food", ("left",))(ctx) and not P.HandsOn("cat_food", ("left", "right"))(ctx)
     assert store["carried_with_one_arm"](ctx)
     assert not store["lifted_with_both_arms"](ctx)
+
+
+# ------------------------------------------------------------------------------------ OrganizeShoes
+@pytest.fixture
+def shoes():
+    env = gym.make("Astribot/OrganizeShoes-v0", cameras=()).unwrapped
+    env.reset(seed=0)
+    yield env
+    env.close()
+
+
+def _hold_shoe(env, shoe: str, arm: str, wall_offset: float = 0.0) -> None:
+    """`shoe` hanging from `arm`'s gripper by its heel counter (`wall_offset` (m) along the jaws from
+    the pinch point), the fingers closed on the 8 mm wall."""
+    import mujoco
+
+    from astribot_gym.tasks.organize_shoes import HEEL, HEEL_TOP
+
+    m, d = env.model, env.data
+    site = env.robot.ee_site_ids[arm]
+    frame = d.site_xmat[site].reshape(3, 3)
+    jaw, down = frame[:, 0], frame[:, 2]
+    rotation = np.column_stack([jaw, np.cross(-down, jaw), -down])  # heel-to-toe along the jaws, sole down
+    pinch = HEEL + [0.0, 0.0, HEEL_TOP - HEEL[2] - 0.03]
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rotation.ravel())
+    _set_free(env, shoe, d.site_xpos[site] + wall_offset * jaw - rotation @ pinch, quat)
+    for finger in (f"gripper_{arm}_l", f"gripper_{arm}_r"):
+        d.qpos[m.jnt_qposadr[m.joint(finger).id]] = 0.0475 - 0.0035
+    _forward(env)
+
+
+def _on_shelf(env, shoe: str, shelf: str = "shelf_high", x: float = 0.16, y: float = 0.15,
+              yaw: float = 0.0, roll: float = 0.0) -> None:
+    """`shoe` standing on `shelf` at (x, y) in the rack's frame, turned `yaw` from the rack's depth
+    axis and rolled `roll` about its own long axis."""
+    from scipy.spatial.transform import Rotation
+
+    board = env.model.geom(shelf)
+    rack_p, rack_r = env.ctx.position("rack"), env.ctx.rotation("rack")
+    rotation = rack_r @ Rotation.from_euler("zx", [yaw, roll]).as_matrix()
+    height = 0.012 if roll == 0.0 else 0.05
+    position = rack_p + rack_r @ [x, y, board.pos[2] + board.size[2] + height + 0.001]
+    _set_free(env, shoe, position, Rotation.from_matrix(rotation).as_quat(scalar_first=True))
+    _forward(env)
+
+
+def test_shoes_picked_up_one_in_each_hand_and_no_other_way(shoes):
+    from astribot_gym.tasks.organize_shoes import SUBTASKS, pick_up
+
+    env, ctx = shoes, shoes.ctx
+    lifted = lambda: all(pick_up[f"{s}_lifted"](ctx) for s in ("shoe_left", "shoe_right"))  # noqa: E731
+    _hold_shoe(env, "shoe_left", "left")
+    assert P.Grasped("shoe_left", ("left",))(ctx) and not pick_up["one_in_each_hand"](ctx)  # the other on the carpet
+    _hold_shoe(env, "shoe_right", "left", wall_offset=0.0085)  # both heels in the left hand
+    assert lifted() and not pick_up["one_in_each_hand"](ctx)
+    _hold_shoe(env, "shoe_right", "right")
+    assert lifted() and pick_up["one_in_each_hand"](ctx)
+    _hold_shoe(env, "shoe_left", "right")  # either shoe in either hand
+    _hold_shoe(env, "shoe_right", "left")
+    assert pick_up["one_in_each_hand"](ctx)
+    assert not SUBTASKS[0].success(ctx)  # held for 0.3 s first
+    env.data.time += 0.3
+    assert SUBTASKS[0].success(ctx) and not SUBTASKS[0].failure(ctx)
+    _set_free(env, "shoe_left", [1.0, 0.0, 0.012])  # then let fall to the floor
+    _forward(env)
+    assert pick_up["shoe_left_dropped"](ctx) and SUBTASKS[0].failure(ctx)
+
+
+@pytest.mark.parametrize("pose, on_shelf, upright, aligned", [
+    (dict(), True, True, True),                                   # on the top shelf, pointing in
+    (dict(shelf="shelf_low", y=-0.15), True, True, True),         # on the bottom shelf
+    (dict(yaw=np.pi), True, True, True),                          # pointing out: still neat
+    (dict(yaw=0.25), True, True, True),                           # within 20 deg
+    (dict(yaw=np.pi / 2), True, True, False),                     # across the shelf
+    (dict(roll=np.pi / 2), True, False, True),                    # lying on its side
+    (dict(x=0.0), False, True, True),                             # hanging over the front edge
+    (dict(y=0.4), False, True, True),                             # off the side
+])
+def test_a_placed_shoe_stands_upright_and_aligned_on_a_shelf(shoes, pose, on_shelf, upright, aligned):
+    from astribot_gym.tasks.organize_shoes import place
+
+    _on_shelf(shoes, "shoe_left", **pose)
+    ctx = shoes.ctx
+    assert (place["shoe_left_on_shelf"](ctx), place["shoe_left_upright"](ctx), place["shoe_left_aligned"](ctx)) == (
+        on_shelf, upright, aligned)
+
+
+def test_shoes_set_down_on_the_rack_pass_and_one_let_fall_onto_it_fails(shoes):
+    from astribot_gym.tasks.organize_shoes import SUBTASKS, place
+
+    env, ctx = shoes, shoes.ctx
+    _hold_shoe(env, "shoe_left", "left")
+    _hold_shoe(env, "shoe_right", "right")
+    assert not SUBTASKS[1].failure(ctx) and not SUBTASKS[1].success(ctx)
+    env.data.time += 0.002  # both set down at rest, side by side
+    _on_shelf(env, "shoe_left", y=0.15)
+    _on_shelf(env, "shoe_right", y=-0.15)
+    assert all(place[f"{s}_{flag}"](ctx) for s in ("shoe_left", "shoe_right")
+               for flag in ("on_shelf", "upright", "aligned", "released", "resting", "placed_gently"))
+    assert not SUBTASKS[1].success(ctx)  # for 0.5 s first
+    env.data.time += 0.5
+    assert SUBTASKS[1].success(ctx) and not SUBTASKS[1].failure(ctx)
+
+    env.data.time += 0.002  # picked up again
+    _hold_shoe(env, "shoe_left", "left")
+    assert not place["shoe_left_placed_gently"](ctx)
+    env.data.time += 0.002  # one physics step later: released just above the shelf, falling at 1.4 m/s
+    _on_shelf(env, "shoe_left")
+    dof = env.model.jnt_dofadr[env.model.joint("shoe_left").id]
+    env.data.qvel[dof + 2] = -1.4  # (let go 10 cm higher)
+    _forward(env)
+    assert place["shoe_left_dropped_or_tossed"](ctx) and SUBTASKS[1].failure(ctx)
+    assert not place["shoe_left_placed_gently"](ctx)

@@ -14,6 +14,7 @@ if TYPE_CHECKING:
     from astribot_gym.tasks.spec import TaskSpec
 
 TASKS: dict[str, str] = {
+    "OrganizeShoes": "astribot_gym.tasks.organize_shoes",
     "StoreCatFood": "astribot_gym.tasks.store_cat_food",
     "ThrowToy": "astribot_gym.tasks.throw_toy",
 }

@@ -103,6 +103,26 @@ class InsideRegion:
 
 
 @dataclass(frozen=True)
+class AxisAligned:
+    """Axis `axis` (0 x, 1 y, 2 z) of `body`'s frame is within `tolerance` (rad) of axis `reference_axis`
+    of `reference`'s frame (a body; None: the world's); with `either_way`, of that axis or its opposite.
+    E.g. upright: `AxisAligned(shoe, 2, None, 2, tol)`."""
+
+    body: str
+    axis: int
+    reference: str | None
+    reference_axis: int
+    tolerance: float
+    either_way: bool = False
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        direction = ctx.rotation(self.body)[:, self.axis]
+        reference = np.eye(3) if self.reference is None else ctx.rotation(self.reference)
+        cosine = float(direction @ reference[:, self.reference_axis])
+        return (abs(cosine) if self.either_way else cosine) >= np.cos(self.tolerance)
+
+
+@dataclass(frozen=True)
 class JointBelow:
     """Joint `joint` is below `value` (rad or m)."""
 

@@ -47,6 +47,7 @@ from astribot_gym.tasks.spec import Subtask, TaskSpec
 BAG, CABINET, DOOR = "cat_food", "cabinet", "door"
 INTERIOR = "cabinet_interior"
 SEAM_Y, SEAM_Z = 0.095, 0.095  # the seams' centre planes, from the pouch's centre
+CARRY_POSITION = (0.35, 0.61)  # the pouch's centre while the expert drives it, base frame x, z (m)
 CLOSED = 0.1
 
 
@@ -123,7 +124,8 @@ SUBTASKS = (
 
 
 class StoreCatFoodExpert(Expert):
-    """Bend down, pinch both top seams (grippers pitched down, jaws across the seams), lift, drive to the cabinet,
+    """Bend down, pinch both top seams (grippers pitched down, jaws across the seams), lift, bring the pouch in
+    to the chest (`carry`), drive to the cabinet,
     lower the pouch inside, let go, back out, and sweep the door shut with the left hand.
 
     Diversity: the pinch point along the seams is shifted by up to 1 cm (times the noise level)."""
@@ -158,6 +160,7 @@ class StoreCatFoodExpert(Expert):
         held = {arm: s.target(arm) for arm in cv.ARMS}
         lifted = {arm: pose + np.r_[0.0, 0.0, 0.34, np.zeros(6)] for arm, pose in held.items()}
         yield from s.move(lifted, speed=0.25, timeout=4.0, settle=(0.02, 0.1))
+        yield from self.carry(s)
         yield from self.drive_to_cabinet(s)
         yield from self.insert(s)
         yield from self.close_door(s)
@@ -166,6 +169,18 @@ class StoreCatFoodExpert(Expert):
         """Base to where the pouch is 0.58 m ahead, centred (the grasp then stays within comfortable reach)."""
         yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - [0.58, 0.0], max_speed=0.3, steps=100,
                               settle=0.3)
+
+    def carry(self, s: Skills) -> Iterator[np.ndarray]:
+        """Bring the lifted pouch in to CARRY_POSITION, so the torso stands upright for the drive.
+
+        Held out where it was lifted, with the torso bent over it, the robot's centre of mass is ~12 cm
+        ahead of the base centre (the wheels are 21.6 cm ahead): the drive's acceleration then needs
+        negative wheel loads, and a policy copying that carry tips. Carried in, the centre of mass is
+        within 1 cm of the base centre."""
+        bag = s.ctx.pose_in_base(BAG)[0]
+        shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
+        yield from s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0,
+                          settle=(0.02, 0.1))
 
     def drive_to_cabinet(self, s: Skills, standoff: float = 0.62, lateral: float = 0.0) -> Iterator[np.ndarray]:
         """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the

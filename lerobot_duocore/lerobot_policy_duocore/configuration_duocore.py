@@ -14,7 +14,7 @@ from astribot_gym.conventions import ACTION_REPRESENTATIONS, CONTROL_HZ
 from astribot_gym.recording.schema import ACTION_COLUMNS
 from lerobot_policy_duocore.rtg.config import RTGConfig
 
-#: Inputs and model sizes per preset. "paper": the paper's widths at 224x224 (49 tokens per camera,
+#: Inputs, model sizes, training targets and schedule per preset. "paper": the paper's widths at 224x224 (49 tokens per camera,
 #: 148 in all with three cameras and the state token); the paper gives no depths: ours are 4 encoder
 #: layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 112x112
 #: images (16 tokens per camera), a narrower, shallower transformer, for training and tests on a CPU.
@@ -23,9 +23,15 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: for fast CPU training of a state-based policy. The CPU presets predict the clean chunk ("sample"),
 #: which fits in far fewer steps: measured on 74 ThrowToy demos, state preset, 1500 steps, the chunk
 #: error (normalized units) was 0.03-0.05 per arm against 0.34-0.51 with epsilon prediction; "paper"
-#: keeps Diffusion Policy's epsilon prediction for long GPU runs.
+#: keeps Diffusion Policy's epsilon prediction for long GPU runs. "paper" and "cpu" learn the paper's
+#: ego deltas (the `action` column, so they train on any LeRobot dataset); "state", which needs our
+#: recorded object state anyway, learns absolute end-effector targets (`ee_abs`): measured on ThrowToy
+#: (74 demos, 1500 steps, a demo's own seed), the ego deltas' small errors, which the controller
+#: integrates into the hand target, brought the hand down 13-17 cm beside the toy, absolute targets
+#: 1-3 cm. Its learning rate and warm-up are those of its measured runs (README: 6000 steps, ~25 min).
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
+        "action_representation": "ee_delta_ego",
         "cameras": None,
         "use_environment_state": False,
         "image_size": None,
@@ -35,8 +41,11 @@ PRESETS: dict[str, dict[str, object]] = {
         "n_encoder_layers": 4,
         "n_decoder_layers": 3,
         "prediction_type": "epsilon",
+        "optimizer_lr": 1e-4,
+        "scheduler_warmup_steps": 500,
     },
     "cpu": {
+        "action_representation": "ee_delta_ego",
         "cameras": None,
         "use_environment_state": False,
         "image_size": 112,
@@ -46,8 +55,11 @@ PRESETS: dict[str, dict[str, object]] = {
         "n_encoder_layers": 2,
         "n_decoder_layers": 2,
         "prediction_type": "sample",
+        "optimizer_lr": 1e-4,
+        "scheduler_warmup_steps": 500,
     },
     "state": {
+        "action_representation": "ee_abs",
         "cameras": [],
         "use_environment_state": True,
         "image_size": None,
@@ -57,6 +69,8 @@ PRESETS: dict[str, dict[str, object]] = {
         "n_encoder_layers": 2,
         "n_decoder_layers": 3,
         "prediction_type": "sample",
+        "optimizer_lr": 5e-4,
+        "scheduler_warmup_steps": 200,
     },
 }
 
@@ -114,10 +128,12 @@ class DuoCoreConfig(PreTrainedConfig):
             (`rtg.action_space.ActionSpace`).
         rtg: RTG settings (`--policy.rtg.smoothing=...`); rtg_velocity_limits: its per-dimension
             limits in the blending space (None: `rtg.action_space.default_velocity_limits`).
+        optimizer_* / scheduler_*: AdamW and LeRobot's diffusers scheduler (cosine after a linear
+            warm-up of `scheduler_warmup_steps`); the learning rate and warm-up come from the preset.
     """
 
     preset: str = "paper"
-    action_representation: str = "ee_delta_ego"
+    action_representation: str | None = None
     cameras: list[str] | None = None
     use_environment_state: bool | None = None
 
@@ -158,13 +174,13 @@ class DuoCoreConfig(PreTrainedConfig):
     rtg: RTGConfig = field(default_factory=RTGConfig)
     rtg_velocity_limits: list[float] | None = None
 
-    optimizer_lr: float = 1e-4
+    optimizer_lr: float | None = None
     optimizer_betas: tuple[float, float] = (0.9, 0.999)
     optimizer_eps: float = 1e-8
     optimizer_weight_decay: float = 1e-4
     optimizer_grad_clip_norm: float = 10.0
     scheduler_name: str = "cosine"
-    scheduler_warmup_steps: int = 500
+    scheduler_warmup_steps: int | None = None
 
     def __post_init__(self) -> None:
         super().__post_init__()

@@ -39,26 +39,20 @@ from astribot_gym.tasks import TASKS, get_task
 
 @dataclass(frozen=True)
 class PipelinePreset:
-    """What `--preset` sets beyond DuoCore's own preset: the recording resolution, the training
-    schedule (measured throughput on this 2-core CPU in the README) and policy settings passed to
-    `lerobot-train` before the user's `--train-arg`s (which win)."""
+    """What `--preset` sets beyond DuoCore's own preset (the policy's inputs, sizes, targets and
+    learning rate): the recording resolution and the training run (measured throughput on this 2-core
+    CPU in the README)."""
 
     resolution: int
     steps: int
     batch_size: int
     device: str
     state_only: bool = False
-    train_args: tuple[str, ...] = ()
 
 
-#: The `state` preset learns absolute end-effector targets (`ee_abs`). Measured on ThrowToy (74 demos,
-#: 1500 steps, a demo's own seed): the paper's per-step ego deltas, whose small errors the controller
-#: integrates into the hand target, brought the hand down 13-17 cm beside the toy; absolute targets
-#: 1-3 cm. 6000 steps take about 25 minutes here (README).
+#: `state`: 6000 steps take about 25 minutes here (README).
 PIPELINE_PRESETS = {
-    "state": PipelinePreset(resolution=64, steps=6000, batch_size=64, device="cpu", state_only=True,
-                            train_args=("--policy.action_representation=ee_abs", "--policy.optimizer_lr=5e-4",
-                                        "--policy.scheduler_warmup_steps=200")),
+    "state": PipelinePreset(resolution=64, steps=6000, batch_size=64, device="cpu", state_only=True),
     "cpu": PipelinePreset(resolution=112, steps=20000, batch_size=16, device="cpu"),
     "paper": PipelinePreset(resolution=224, steps=100000, batch_size=64, device="cuda"),
 }
@@ -140,7 +134,7 @@ def train_command(args: argparse.Namespace, dataset: Path, repo_id: str, out: Pa
             f"--dataset.root={dataset}", f"--output_dir={out}", f"--steps={args.steps}",
             f"--batch_size={args.batch_size}", f"--save_freq={args.save_freq}", "--log_freq=50",
             f"--policy.device={args.device}", "--policy.push_to_hub=false", "--wandb.enable=false",
-            "--num_workers=1", *PIPELINE_PRESETS[args.preset].train_args, *args.train_arg]
+            "--num_workers=1", *args.train_arg]
 
 
 def last_step(train_dir: Path) -> int:
