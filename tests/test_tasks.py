@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from contextlib import closing
 
 import gymnasium as gym
 import numpy as np
@@ -48,7 +49,7 @@ def test_same_seed_same_episode_and_different_seeds_differ(name):
 
 
 def test_randomization_stays_in_the_ranges_each_task_declares():
-    from astribot_gym.tasks import organize_shoes, store_cat_food, throw_toy
+    from astribot_gym.tasks import organize_shoes, pick_up_toys, store_cat_food, throw_toy
 
     def shoes(env):
         left, right = (env.ctx.position(s) for s in organize_shoes.SHOES)
@@ -57,8 +58,14 @@ def test_randomization_stays_in_the_ranges_each_task_declares():
                 "right_yaw": _yaw(env.ctx.rotation("shoe_right")), "rack_x": env.ctx.position("rack")[0],
                 "rack_y": env.ctx.position("rack")[1], "rack_yaw": _yaw(env.ctx.rotation("rack"))}
 
+    def toys(env):
+        values = {f"{toy}_{axis}": env.ctx.position(toy)[i] for toy in ("teddy", "drum", "bone", "bin")
+                  for i, axis in enumerate("xy")}
+        return {**values, **{f"{b}_yaw": _yaw(env.ctx.rotation(b)) for b in ("teddy", "bone", "bin")}}
+
     readers = {
         "OrganizeShoes": (organize_shoes.RANGES, shoes),
+        "PickUpToys": (pick_up_toys.RANGES, toys),
         "StoreCatFood": (store_cat_food.RANGES, lambda env: {
             "bag_x": env.ctx.position("cat_food")[0], "bag_y": env.ctx.position("cat_food")[1],
             "bag_yaw": _yaw(env.ctx.rotation("cat_food")),
@@ -189,12 +196,17 @@ def _forward(env) -> None:
     env.ctx.reset_contacts()
 
 
+def _scene(name: str) -> TaskEnv:
+    """Task `name`'s env reset to seed 0, for constructed states."""
+    env = gym.make(f"Astribot/{name}-v0", cameras=()).unwrapped
+    env.reset(seed=0)
+    return env
+
+
 @pytest.fixture
 def cat_food():
-    env = gym.make("Astribot/StoreCatFood-v0", cameras=()).unwrapped
-    env.reset(seed=0)
-    yield env
-    env.close()
+    with closing(_scene("StoreCatFood")) as env:
+        yield env
 
 
 def test_inside_region_distinguishes_inside_partly_inside_and_outside(cat_food):
@@ -360,31 +372,38 @@ def test_store_needs_both_arms_and_fails_a_one_armed_carry(cat_food):
 # ------------------------------------------------------------------------------------ OrganizeShoes
 @pytest.fixture
 def shoes():
-    env = gym.make("Astribot/OrganizeShoes-v0", cameras=()).unwrapped
-    env.reset(seed=0)
-    yield env
-    env.close()
+    with closing(_scene("OrganizeShoes")) as env:
+        yield env
+
+
+def _hold(env, body: str, arm: str, point, axes, half_width: float, offset: float = 0.0) -> None:
+    """`body` between `arm`'s finger pads, closed to `half_width` (m): its point `point` (its frame) at
+    the grasp point, shifted `offset` (m) along the jaws, and its axes the gripper frame's `axes`
+    (columns of the rotation from the gripper frame to the body's)."""
+    import mujoco
+
+    m, d = env.model, env.data
+    site = env.robot.ee_site_ids[arm]
+    rotation = d.site_xmat[site].reshape(3, 3) @ np.asarray(axes, float)
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rotation.ravel())
+    jaw = d.site_xmat[site].reshape(3, 3)[:, 0]
+    _set_free(env, body, d.site_xpos[site] + offset * jaw - rotation @ np.asarray(point, float), quat)
+    for finger in (f"gripper_{arm}_l", f"gripper_{arm}_r"):
+        d.qpos[m.jnt_qposadr[m.joint(finger).id]] = 0.0475 - half_width + 0.0005
+    _forward(env)
+
+
+#: A top-down grasp: the body's x axis along the jaws, its z axis up (against the approach).
+ALONG_JAWS = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]
 
 
 def _hold_shoe(env, shoe: str, arm: str, wall_offset: float = 0.0) -> None:
     """`shoe` hanging from `arm`'s gripper by its heel counter (`wall_offset` (m) along the jaws from
     the pinch point), the fingers closed on the 8 mm wall."""
-    import mujoco
-
     from astribot_gym.tasks.organize_shoes import HEEL, HEEL_TOP
 
-    m, d = env.model, env.data
-    site = env.robot.ee_site_ids[arm]
-    frame = d.site_xmat[site].reshape(3, 3)
-    jaw, down = frame[:, 0], frame[:, 2]
-    rotation = np.column_stack([jaw, np.cross(-down, jaw), -down])  # heel-to-toe along the jaws, sole down
-    pinch = HEEL + [0.0, 0.0, HEEL_TOP - HEEL[2] - 0.03]
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, rotation.ravel())
-    _set_free(env, shoe, d.site_xpos[site] + wall_offset * jaw - rotation @ pinch, quat)
-    for finger in (f"gripper_{arm}_l", f"gripper_{arm}_r"):
-        d.qpos[m.jnt_qposadr[m.joint(finger).id]] = 0.0475 - 0.0035
-    _forward(env)
+    _hold(env, shoe, arm, HEEL + [0.0, 0.0, HEEL_TOP - HEEL[2] - 0.03], ALONG_JAWS, 0.004, wall_offset)
 
 
 def _on_shelf(env, shoe: str, shelf: str = "shelf_high", x: float = 0.16, y: float = 0.15,
@@ -469,3 +488,110 @@ def test_shoes_set_down_on_the_rack_pass_and_one_let_fall_onto_it_fails(shoes):
     _forward(env)
     assert place["shoe_left_dropped_or_tossed"](ctx) and SUBTASKS[1].failure(ctx)
     assert not place["shoe_left_placed_gently"](ctx)
+
+
+# --------------------------------------------------------------------------------------- PickUpToys
+class _Contacts:
+    """A constructed sequence of contact states of one toy: which pads hold it, its height, whether it
+    touches the floor (what the hand-over predicates read from `TaskContext`)."""
+
+    def __init__(self):
+        self.memory: dict = {}
+        self.time = 0.0
+        self.pads = {"left": 0, "right": 0}
+        self.z, self.floor = 0.018, False
+
+    def __call__(self, left: int, right: int, z: float, floor: bool = False) -> "_Contacts":
+        self.time += 0.05
+        self.pads, self.z, self.floor = {"left": left, "right": right}, z, floor
+        return self
+
+    def pads_touching(self, body, arm):
+        return self.pads[arm]
+
+    def position(self, body):
+        return np.array([0.5, 0.0, self.z])
+
+    def sample_times(self):
+        return np.array([self.time])
+
+    def samples(self, body, kind):
+        values = {"touches_robot": [float(any(self.pads.values()))], "touches_floor": [float(self.floor)],
+                  "pos": list(self.position(body))}
+        return np.array([values[kind]])
+
+
+@pytest.mark.parametrize("sequence, handed_over, dropped", [
+    # (left pads, right pads, height, on the floor) per step
+    ([(2, 0, 0.3), (2, 2, 0.3), (0, 2, 0.3)], True, False),                    # a hand-over in the air
+    ([(2, 0, 0.3), (2, 1, 0.3), (0, 2, 0.3)], False, False),                   # the right never held it with the left
+    ([(2, 0, 0.3), (0, 0, 0.02, True), (2, 2, 0.02, True), (0, 2, 0.3)], False, True),  # set down for it: touched the floor
+    ([(0, 2, 0.3), (2, 2, 0.3), (0, 2, 0.3)], False, False),                   # from the right hand to the right hand
+    ([(2, 0, 0.3), (0, 0, 0.3), (0, 2, 0.3)], False, False),                   # tossed across, never held by both
+])
+def test_a_hand_over_is_left_alone_then_both_then_right_alone_off_the_floor(sequence, handed_over, dropped):
+    from astribot_gym.tasks.pick_up_toys import SUBTASKS
+
+    conditions = SUBTASKS[2].conditions
+    ctx = _Contacts()
+    for state in sequence:
+        ctx(*state)
+        flags = {name: conditions[name](ctx) for name in ("bone_handed_over", "bone_dropped")}
+    assert flags == {"bone_handed_over": handed_over, "bone_dropped": dropped}
+
+
+@pytest.fixture
+def toys():
+    with closing(_scene("PickUpToys")) as env:
+        yield env
+
+
+def _carry_then_let_go(env, toy: str, arm: str, where, velocity) -> None:
+    """`toy` carried in `arm`'s gripper for 0.1 s, then free at `where` (world) moving at `velocity`."""
+    from astribot_gym.tasks.pick_up_toys import SUBTASKS
+
+    point, axes = {"teddy": ([-0.01, 0.0, 0.0], [[0, 1, 0], [1, 0, 0], [0, 0, -1]]),
+                   "bone": ([0.0, 0.055, 0.0], ALONG_JAWS)}[toy]
+    half_width = {"teddy": 0.03, "bone": 0.018}[toy]
+    for _ in range(3):
+        _hold(env, toy, arm, point, axes, half_width)
+        for subtask in SUBTASKS:
+            for flag in subtask.conditions.values():
+                flag(env.ctx)
+        env.data.time += 0.05
+    _set_free(env, toy, where)
+    dof = env.model.jnt_dofadr[env.model.joint(toy).id]
+    env.data.qvel[dof : dof + 3] = velocity
+    _forward(env)
+
+
+@pytest.mark.parametrize("where, velocity, over_bin, elsewhere", [
+    ([0.0, 0.0, 0.26], [0.0, 0.0, -0.2], True, False),    # let go just above the rim
+    ([0.0, 0.0, 0.1], [0.0, 0.0, 0.0], True, False),      # set down inside
+    ([-0.5, 0.0, 0.3], [0.0, 0.0, 0.0], False, True),     # let go short of the bin
+    ([-0.3, 0.0, 0.3], [1.5, 0.0, 1.0], False, True),     # thrown in from in front of it
+    ([0.0, 0.0, 0.3], [0.0, 0.0, -1.5], False, True),     # let fall from high above the opening
+])
+def test_a_toy_goes_into_the_bin_only_let_go_over_it_slowly(toys, where, velocity, over_bin, elsewhere):
+    from astribot_gym.tasks.pick_up_toys import SUBTASKS
+
+    env, ctx = toys, toys.ctx
+    bin_centre = ctx.position("bin")
+    _carry_then_let_go(env, "teddy", "right", bin_centre + where, velocity)
+    flags = SUBTASKS[0].conditions
+    assert flags["teddy_picked_with_right"](ctx) and not flags["teddy_in_left_hand"](ctx)
+    assert (flags["teddy_let_go_over_bin"](ctx), flags["teddy_thrown_or_let_go_elsewhere"](ctx)) == (over_bin, elsewhere)
+    assert SUBTASKS[0].failure(ctx) is elsewhere
+
+
+def test_a_toy_picked_with_the_wrong_hand_or_binned_without_a_hand_over_fails(toys):
+    from astribot_gym.tasks.pick_up_toys import SUBTASKS
+
+    env, ctx = toys, toys.ctx
+    _carry_then_let_go(env, "teddy", "left", ctx.position("bin") + [0.0, 0.0, 0.1], [0.0, 0.0, 0.0])
+    assert SUBTASKS[0].conditions["teddy_in_left_hand"](ctx) and SUBTASKS[0].failure(ctx)
+    # the bone carried to the bin in the left hand alone and set down inside: no hand-over
+    _carry_then_let_go(env, "bone", "left", ctx.position("bin") + [0.0, 0.0, 0.06], [0.0, 0.0, 0.0])
+    flags = SUBTASKS[2].conditions
+    assert flags["bone_in_bin"](ctx) and flags["bone_let_go_over_bin"](ctx) and not flags["bone_handed_over"](ctx)
+    assert flags["bone_binned_without_hand_over"](ctx) and SUBTASKS[2].failure(ctx)

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 
 TASKS: dict[str, str] = {
     "OrganizeShoes": "astribot_gym.tasks.organize_shoes",
+    "PickUpToys": "astribot_gym.tasks.pick_up_toys",
     "StoreCatFood": "astribot_gym.tasks.store_cat_food",
     "ThrowToy": "astribot_gym.tasks.throw_toy",
 }

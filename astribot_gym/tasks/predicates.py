@@ -88,18 +88,22 @@ class InsideRegion:
 
     def __call__(self, ctx: TaskContext) -> bool:
         m, d = ctx.model, ctx.data
-        site = m.site(self.region).id
-        centre, rot, half = d.site_xpos[site], d.site_xmat[site].reshape(3, 3), m.site_size[site]
         bid = ctx.body_id(self.body)
         for g in np.flatnonzero(m.geom_bodyid == bid):
             points = [d.geom_xpos[g]]
             if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
                 signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
                 points = d.geom_xpos[g] + (signs * m.geom_size[g]) @ d.geom_xmat[g].reshape(3, 3).T
-            local = (np.atleast_2d(points) - centre) @ rot
-            if np.any(np.abs(local) > half):
+            if not in_box_site(ctx, self.region, points):
                 return False
         return True
+
+
+def in_box_site(ctx: TaskContext, site: str, points) -> bool:
+    """Every point ((3,) or (k, 3), world) lies inside the box site `site`."""
+    sid = ctx.model.site(site).id
+    local = (np.atleast_2d(points) - ctx.data.site_xpos[sid]) @ ctx.data.site_xmat[sid].reshape(3, 3)
+    return bool(np.all(np.abs(local) <= ctx.model.site_size[sid]))
 
 
 @dataclass(frozen=True)
@@ -281,6 +285,65 @@ class Placement:
 
 
 @dataclass(frozen=True)
+class LetGoInto:
+    """Where and how `body` was last let go of (stateful; judged at every physics step).
+
+    `verdict(ctx)`: None before the robot has carried it (touched it for `carry_seconds` on end, its
+    frame above `height`, m) and while it does; at the first physics step after that without robot
+    contact, True if the body's frame was then inside the box site `region` moving slower than
+    `speed` (m/s): let go over a bin, not thrown into it; False otherwise. Carrying it again starts a
+    new verdict (the fingers brushing it as it falls away do not).
+    """
+
+    body: str
+    region: str
+    speed: float = 0.5
+    height: float = 0.1
+    carry_seconds: float = 0.05
+
+    def verdict(self, ctx: TaskContext) -> bool | None:
+        state = ctx.memory.setdefault(self, {"at": -np.inf, "held": False, "verdict": None, "since": None})
+        t = ctx.sample_times()
+        new = t > state["at"]
+        held = ctx.samples(self.body, "touches_robot")[new, 0] > 0
+        positions, velocities = ctx.samples(self.body, "pos")[new], ctx.samples(self.body, "vel")[new]
+        for time, is_held, position, velocity in zip(t[new].tolist(), held.tolist(), positions, velocities):
+            if not is_held:
+                state["since"] = None
+            elif state["since"] is None:
+                state["since"] = time
+            if is_held and (state["held"] or (position[2] > self.height
+                                              and time - state["since"] >= self.carry_seconds - 1e-9)):
+                state.update(held=True, verdict=None)
+            elif not is_held and state["held"]:
+                slow = float(np.linalg.norm(velocity)) < self.speed
+                state.update(held=False, verdict=slow and in_box_site(ctx, self.region, position))
+        if new.any():
+            state["at"] = float(t[new][-1])
+        return state["verdict"]
+
+
+@dataclass(frozen=True)
+class LetGoOver:
+    """`letgo`'s body was last let go of inside its region, slowly (`LetGoInto`)."""
+
+    letgo: LetGoInto
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        return self.letgo.verdict(ctx) is True
+
+
+@dataclass(frozen=True)
+class ThrownOrLetGoElsewhere:
+    """`letgo`'s body was last let go of outside its region, or thrown (`LetGoInto`)."""
+
+    letgo: LetGoInto
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        return self.letgo.verdict(ctx) is False
+
+
+@dataclass(frozen=True)
 class PlacedGently:
     """`placement`'s body was set down: at rest after its release, never fast (`Placement`)."""
 
@@ -369,6 +432,22 @@ class Sustained:
             return False
         since = ctx.memory.setdefault(self, ctx.time)
         return ctx.time - since >= self.seconds - 1e-9
+
+
+class InOrder:
+    """Each predicate has held, in the given order (stateful: the next one counts only from the
+    evaluation after the previous one first held; then stays true). E.g. a hand-over: held by the
+    giver alone, then by both hands, then by the taker alone."""
+
+    def __init__(self, *predicates: Predicate):
+        self.predicates = predicates
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        done = ctx.memory.get(self, 0)
+        if done < len(self.predicates) and self.predicates[done](ctx):
+            done += 1
+            ctx.memory[self] = done
+        return done == len(self.predicates)
 
 
 class All:

@@ -176,11 +176,12 @@ class StoreCatFoodExpert(Expert):
         Held out where it was lifted, with the torso bent over it, the robot's centre of mass is ~12 cm
         ahead of the base centre (the wheels are 21.6 cm ahead): the drive's acceleration then needs
         negative wheel loads, and a policy copying that carry tips. Carried in, the centre of mass is
-        within 1 cm of the base centre."""
+        within 1 cm of the base centre. The drive starts as the hands arrive, without waiting for them to
+        settle: a demonstration that stands still there, then drives, shows a policy a state from which
+        it both stays and goes (the `state` policy trained on such demos stayed)."""
         bag = s.ctx.pose_in_base(BAG)[0]
         shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
-        yield from s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0,
-                          settle=(0.02, 0.1))
+        yield from s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
 
     def drive_to_cabinet(self, s: Skills, standoff: float = 0.62, lateral: float = 0.0) -> Iterator[np.ndarray]:
         """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the
