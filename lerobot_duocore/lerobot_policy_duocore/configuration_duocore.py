@@ -14,21 +14,21 @@ from astribot_gym.conventions import ACTION_REPRESENTATIONS, CONTROL_HZ
 from astribot_gym.recording.schema import ACTION_COLUMNS
 from lerobot_policy_duocore.rtg.config import RTGConfig
 
-#: Inputs, model sizes, training targets and schedule per preset. "paper": the paper's widths at 224x224 (49 tokens per camera,
-#: 148 in all with three cameras and the state token); the paper gives no depths: ours are 4 encoder
-#: layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 112x112
-#: images (16 tokens per camera), a narrower, shallower transformer, for training and tests on a CPU.
-#: Both see the cameras and the robot state, as the paper's policy does. "state": no cameras; the
-#: robot state and the task's privileged object state (`observation.environment_state`), two tokens,
-#: for fast CPU training of a state-based policy. The CPU presets predict the clean chunk ("sample"),
-#: which fits in far fewer steps: measured on 74 ThrowToy demos, state preset, 1500 steps, the chunk
-#: error (normalized units) was 0.03-0.05 per arm against 0.34-0.51 with epsilon prediction; "paper"
-#: keeps Diffusion Policy's epsilon prediction for long GPU runs. "paper" and "cpu" learn the paper's
-#: ego deltas (the `action` column, so they train on any LeRobot dataset); "state", which needs our
-#: recorded object state anyway, learns absolute end-effector targets (`ee_abs`): measured on ThrowToy
-#: (74 demos, 1500 steps, a demo's own seed), the ego deltas' small errors, which the controller
-#: integrates into the hand target, brought the hand down 13-17 cm beside the toy, absolute targets
-#: 1-3 cm. Its learning rate and warm-up are those of its measured runs (README: 6000 steps, ~25 min).
+#: Inputs, model sizes, training targets and schedule per preset. "paper": the paper's widths at 224x224 (49
+#: tokens per camera, 148 in all with three cameras and the state token); the paper gives no depths: ours are
+#: 4 encoder layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 112x112
+#: images (16 tokens per camera), a narrower, shallower transformer, for training and tests on a CPU. Both see
+#: the cameras and the robot state, as the paper's policy does. "state": no cameras; the robot state and the
+#: task's privileged object state (`observation.environment_state`), two tokens, for fast CPU training of a
+#: state-based policy. The CPU presets predict the clean chunk ("sample"), which fits in far fewer steps:
+#: measured on 74 ThrowToy demos, state preset, 1500 steps, the chunk error (normalized units) was 0.03-0.05
+#: per arm against 0.34-0.51 with epsilon prediction; "paper" keeps Diffusion Policy's epsilon prediction for
+#: long GPU runs. "paper" and "cpu" learn the paper's ego deltas (the `action` column, so they train on any
+#: LeRobot dataset); "state", which needs our recorded object state anyway, learns absolute end-effector
+#: targets (`ee_abs`): measured on ThrowToy (74 demos, 1500 steps, a demo's own seed), the ego deltas' small
+#: errors, which the controller integrates into the hand target, brought the hand down 13-17 cm beside the
+#: toy, absolute targets 1-3 cm. Its learning rate and warm-up are those of its measured runs (README: 6000
+#: steps, ~25 min).
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
         "action_representation": "ee_delta_ego",
@@ -99,7 +99,8 @@ class DuoCoreConfig(PreTrainedConfig):
     (epsilon prediction) or the clean chunk (sample prediction). Inference: DDIM or DDPM with
     `num_inference_steps` steps.
 
-    Input and size fields left at None are filled from `PRESETS[preset]`; explicit values win.
+    Fields left at None (inputs, sizes, action representation, prediction type, learning rate and
+    warm-up) are filled from `PRESETS[preset]`; explicit values win.
 
     Args (beyond LeRobot's `PreTrainedConfig`):
         preset: "paper" (default, GPU), "cpu" or "state".
