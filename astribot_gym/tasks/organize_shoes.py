@@ -169,7 +169,7 @@ class OrganizeShoesExpert(Expert):
         """Gripper pointing down over the heel counter's top edge, the jaws closing across it (along the
         shoe's heel-to-toe axis), `above` (m) over the pinch point."""
         _, r = s.ctx.pose_in_base(shoe)
-        jaw = r[:, 0] * (1.0 if r[:, 0] @ pm.vector_to_pose(s.target(arm))[1][:, 0] >= 0 else -1.0)
+        jaw = s.facing(arm, r[:, 0])
         return gripper_pose(self.heel_point(s, shoe, shift) + [0.0, 0.0, above], [0.0, 0.0, -1.0], jaw)
 
     def plan(self, s: Skills) -> Iterator[np.ndarray]:
@@ -191,17 +191,10 @@ class OrganizeShoesExpert(Expert):
             yield from s.grip({a: 0.0 for a in cv.ARMS}, seconds=0.3)
         yield from s.move({a: s.target(a) + np.r_[0.0, 0.0, 0.25, np.zeros(6)] for a in cv.ARMS}, speed=0.25,
                           timeout=4.0, settle=(0.02, 0.1))
-        in_hand = {a: self.shoe_in_hand(s, a, shoe) for a, shoe in hands.items()}
+        in_hand = {a: s.in_hand(a, shoe) for a, shoe in hands.items()}
         yield from self.carry(s)
         yield from self.drive_to_rack(s)
         yield from self.place(s, hands, in_hand)
-
-    @staticmethod
-    def shoe_in_hand(s: Skills, arm: str, shoe: str):
-        """The shoe's pose in the hand's frame (pinocchio SE3), measured now."""
-        start = cv.STATE_NAMES.index(f"ee_{arm}_x")
-        hand = pm.to_se3(s.env.state_vector()[start : start + 9])
-        return hand.actInv(pm.to_se3(pm.pose_to_vector(*s.ctx.pose_in_base(shoe))))
 
     def carry(self, s: Skills) -> Iterator[np.ndarray]:
         """Hands (and shoes) in to `CARRY`, so the torso stands upright for the drive."""

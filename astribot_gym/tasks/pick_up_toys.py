@@ -172,7 +172,7 @@ class PickUpToysExpert(Expert):
         s.look_at(s.ctx.pose_in_base(toy)[0])
         for _ in range(2):
             p, r = s.ctx.pose_in_base(toy)
-            jaw = r[:, jaw_axis] * (1.0 if r[:, jaw_axis] @ pm.vector_to_pose(s.target(arm))[1][:, 0] >= 0 else -1.0)
+            jaw = s.facing(arm, r[:, jaw_axis])
             jaw[2] = 0.0
             grasp = p + r @ (np.asarray(point) + shift)
             down = [0.0, 0.0, -1.0]
@@ -195,9 +195,8 @@ class PickUpToysExpert(Expert):
         p_bin, r_bin = s.ctx.pose_in_base(BIN)
         rim = s.env.model.geom("bin_near").pos[2] + s.env.model.geom("bin_near").size[2]
         spot_now = p_bin + r_bin @ [spot[0] + s.jitter(0.02), spot[1] + s.jitter(0.03), rim + height]
-        start = cv.STATE_NAMES.index(f"ee_{arm}_x")
-        hand = pm.to_se3(s.env.state_vector()[start : start + 9])
-        toy_in_hand = hand.actInv(pm.to_se3(pm.pose_to_vector(*s.ctx.pose_in_base(self.held(s, arm)))))
+        hand = pm.to_se3(s.hand_pose(arm))
+        toy_in_hand = s.in_hand(arm, self.held(s, arm))
         if jaw is None:
             jaw_now, approach = hand.rotation[:, 0], hand.rotation[:, 2]
             direction = jaw_now if abs(jaw_now[2]) < 0.5 else approach
@@ -232,9 +231,7 @@ class PickUpToysExpert(Expert):
         """Bone across in front of the chest (its bar along the base's y axis), the right hand takes its
         right end from above, beside the left (the grippers 11 cm apart); the left lets go and lifts
         away."""
-        start = cv.STATE_NAMES.index("ee_left_x")
-        hand = pm.to_se3(s.env.state_vector()[start : start + 9])
-        bone_in_hand = hand.actInv(pm.to_se3(pm.pose_to_vector(*s.ctx.pose_in_base(BONE))))
+        bone_in_hand = s.in_hand("left", BONE)
         # the bone's bar along +y, level: the left end (+y) is in the left hand
         _, r_bone = s.ctx.pose_in_base(BONE)
         heading = np.arctan2(r_bone[1, 1], r_bone[0, 1]) - np.pi / 2
@@ -246,9 +243,7 @@ class PickUpToysExpert(Expert):
                           settle=(0.01, 0.05))
         p_bone, r_bone = s.ctx.pose_in_base(BONE)
         end = p_bone + r_bone @ [0.0, -self.BONE_GRIP, 0.0]
-        down, jaw = np.array([0.0, 0.0, -1.0]), r_bone[:, 0]
-        if jaw @ pm.vector_to_pose(s.target("right"))[1][:, 0] < 0:  # the nearer of the two ways: no wrist flip
-            jaw = -jaw
+        down, jaw = np.array([0.0, 0.0, -1.0]), s.facing("right", r_bone[:, 0])
         up = s.target("right")[:3]
         up[2] = end[2] + 0.12  # up beside the bone first, then over its end: never through it
         for waypoint in (up, end + [0.0, 0.0, 0.12]):

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Mapping
 
 import numpy as np
+import pinocchio as pin
 
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
@@ -75,10 +76,24 @@ class Skills:
         """The controller's current target pose of `arm` (base frame)."""
         return self.controller.ee_targets[arm].copy()
 
+    def hand_pose(self, arm: str) -> np.ndarray:
+        """The measured end-effector pose of `arm` (base frame, pose vector)."""
+        start = cv.STATE_NAMES.index(f"ee_{arm}_x")
+        return self.env.state_vector()[start : start + 9]
+
+    def in_hand(self, arm: str, body: str) -> pin.SE3:
+        """Where `body` sits in `arm`'s measured end-effector frame, now: T_hand^-1 T_body."""
+        hand = pm.to_se3(self.hand_pose(arm))
+        return hand.actInv(pm.to_se3(pm.pose_to_vector(*self.ctx.pose_in_base(body))))
+
+    def facing(self, arm: str, jaw: np.ndarray) -> np.ndarray:
+        """`jaw` or its opposite, whichever is nearer `arm`'s current target jaw axis (no wrist flip)."""
+        jaw = np.asarray(jaw, dtype=np.float64)
+        return jaw if jaw @ pm.vector_to_pose(self.target(arm))[1][:, 0] >= 0 else -jaw
+
     def tracking_error(self, arm: str) -> tuple[float, float]:
         """Measured end-effector pose vs its target (m, rad)."""
-        start = cv.STATE_NAMES.index(f"ee_{arm}_x")
-        return pm.pose_error(self.env.state_vector()[start : start + 9], self.controller.ee_targets[arm])
+        return pm.pose_error(self.hand_pose(arm), self.controller.ee_targets[arm])
 
     # --------------------------------------------------------------------------------------- skills
     def move(

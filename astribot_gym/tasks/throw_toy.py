@@ -30,7 +30,6 @@ from pathlib import Path
 import numpy as np
 
 from astribot_gym import conventions as cv
-from astribot_gym import pose_math as pm
 from astribot_gym.tasks import predicates as P
 from astribot_gym.tasks.context import TaskContext
 from astribot_gym.tasks.expert import Expert
@@ -109,9 +108,7 @@ class ThrowToyExpert(Expert):
         p_toy, r_toy = s.ctx.pose_in_base(TOY)
         s.look_at(p_toy)
         long_axis = r_toy[:, 0]
-        jaw = np.cross([0.0, 0.0, 1.0], long_axis)
-        if jaw @ pm.vector_to_pose(s.target("right"))[1][:, 0] < 0:
-            jaw = -jaw
+        jaw = s.facing("right", np.cross([0.0, 0.0, 1.0], long_axis))
         down = np.array([0.0, 0.0, -1.0])
         floor = -s.env.model.body("base").pos[2]
         grasp = p_toy + np.array([s.jitter(0.01), s.jitter(0.01), 0.0])
