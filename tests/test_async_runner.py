@@ -174,4 +174,4 @@ def test_checkpoint_runs_through_the_cli_and_its_stream_feeds_rtg_compare(tiny_d
     async_runner.main(["--policy", str(checkpoint), "--task", "ThrowToy", "--max-seconds", "0.5", "--latency", "0.1",
                        "--executor", "ensemble", "--output", str(out)])
     baseline = json.loads(out.read_text())
-    assert baseline["executor"] == "ensemble" and baseline["episodes"][0]["chunks"] >= 3
+    assert baseline["executor"] == "ensemble" and baseline["episodes"][0]["chunks"] >= 3, baseline["episodes"][0]

@@ -55,6 +55,8 @@ def random_batch(features: dict[str, PolicyFeature], batch_size: int) -> dict[st
 
 
 def from_dataset(root: Path, **overrides):
+    """An untrained policy (weights initialised from seed 0) and its processors for the dataset at `root`."""
+    torch.manual_seed(0)
     meta = LeRobotDatasetMetadata(TINY_REPO, root=root)
     config = DuoCoreConfig(**{**SMALL, **overrides})
     policy = make_policy(config, ds_meta=meta)
