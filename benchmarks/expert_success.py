@@ -3,7 +3,9 @@
 For each task, runs the task's scripted expert on seeds 0..N-1 (the demonstrations' seed range, so it
 measures what `astribot-collect` will keep; `astribot-bench` evaluates on the disjoint evaluation
 seeds) through the same trial runner and table as `astribot-bench`, and adds how many episodes never
-tipped the robot (a tip fails the episode) with the largest wheel lift. Writes JSON.
+tipped the robot (a tip fails the episode) with the largest wheel lift. Writes JSON: one entry per
+task, each with its episode count and the wall time of the run that measured it; a run on some tasks
+(`--tasks`) updates theirs in an existing file and keeps the others'.
 
     python benchmarks/expert_success.py [--tasks StoreCatFood ThrowToy] [--episodes 100] [--workers 2]
 """
@@ -48,7 +50,14 @@ def main() -> None:
     for task, r in results.items():
         print(f"{task}: never tipped {r['tip_free']['k']}/{r['tip_free']['n']} (largest wheel lift "
               f"{100 * r['max_wheel_lift_m']:.1f} cm); failures: {r['failure_reasons'] or 'none'}")
-    payload = {"episodes": args.episodes, "seconds": round(time.perf_counter() - start, 1), "tasks": results}
+    seconds = round(time.perf_counter() - start, 1)
+    for r in results.values():
+        r.update(episodes=args.episodes, run_seconds=seconds, run_tasks=args.tasks, workers=args.workers)
+    payload = {"tasks": {}}
+    if args.output.exists():
+        payload = json.loads(args.output.read_text())
+        payload = {"tasks": payload.get("tasks", {})}
+    payload["tasks"].update(results)
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(payload, indent=2) + "\n")
     print(f"wrote {args.output}")

@@ -1,4 +1,4 @@
-"""The task machinery and the first two tasks: contract, determinism, protocol, experts."""
+"""The task machinery and the tasks: contract, determinism, protocol, experts, predicates."""
 
 from __future__ import annotations
 
@@ -49,7 +49,7 @@ def test_same_seed_same_episode_and_different_seeds_differ(name):
 
 
 def test_randomization_stays_in_the_ranges_each_task_declares():
-    from astribot_gym.tasks import organize_shoes, pick_up_toys, store_cat_food, throw_toy
+    from astribot_gym.tasks import organize_shoes, pick_up_toys, store_cat_food, throw_toy, throw_trash
 
     def shoes(env):
         left, right = (env.ctx.position(s) for s in organize_shoes.SHOES)
@@ -74,6 +74,12 @@ def test_randomization_stays_in_the_ranges_each_task_declares():
         "ThrowToy": (throw_toy.RANGES, lambda env: {
             "toy_x": env.ctx.position("toy")[0], "toy_y": env.ctx.position("toy")[1],
             "toy_yaw": _yaw(env.ctx.rotation("toy"))}),
+        "ThrowTrash": (throw_trash.RANGES, lambda env: {
+            "stool_x": env.ctx.position("stool")[0], "stool_y": env.ctx.position("stool")[1],
+            "cup_x": env.ctx.position("cup")[0] - env.ctx.position("stool")[0],
+            "cup_y": env.ctx.position("cup")[1] - env.ctx.position("stool")[1],
+            "bin_x": env.ctx.position("bin")[0], "bin_y": env.ctx.position("bin")[1],
+            "bin_yaw": _yaw(env.ctx.rotation("bin"))}),
     }
     for name, (ranges, read) in readers.items():
         env = gym.make(f"Astribot/{name}-v0", cameras=()).unwrapped
@@ -595,3 +601,122 @@ def test_a_toy_picked_with_the_wrong_hand_or_binned_without_a_hand_over_fails(to
     flags = SUBTASKS[2].conditions
     assert flags["bone_in_bin"](ctx) and flags["bone_let_go_over_bin"](ctx) and not flags["bone_handed_over"](ctx)
     assert flags["bone_binned_without_hand_over"](ctx) and SUBTASKS[2].failure(ctx)
+
+
+# ---------------------------------------------------------------------------------------- ThrowTrash
+@pytest.fixture
+def trash():
+    with closing(_scene("ThrowTrash")) as env:
+        yield env
+
+
+def _push(env, seconds: float, lid: float = 0.0, button: float = 0.0) -> dict:
+    """Step the held robot `seconds` with a force `lid` (N, down +) on the lid's front edge and `button`
+    (N, inward +) on the button; returns the last info."""
+    m, d = env.model, env.data
+    lid_id, button_id = m.body("lid").id, m.body("button").id
+    info = {}
+    for _ in range(round(seconds / 0.05)):
+        d.xfrc_applied[:] = 0.0
+        front = d.xpos[lid_id] + d.xmat[lid_id].reshape(3, 3) @ [-0.3, 0.0, 0.012]
+        force = np.array([0.0, 0.0, -lid])
+        d.xfrc_applied[lid_id, :3] = force
+        d.xfrc_applied[lid_id, 3:] = np.cross(front - d.xipos[lid_id], force)
+        d.xfrc_applied[button_id, :3] = button * d.xmat[m.body("bin").id].reshape(3, 3)[:, 0]
+        *_, info = env.step(env.hold_action())
+    d.xfrc_applied[:] = 0.0
+    return info
+
+
+def test_the_lid_opens_only_by_its_button_and_clicks_shut(trash):
+    from astribot_gym.tasks.throw_trash import OPEN, SHUT, BUTTON_OUT
+
+    env, ctx = trash, trash.ctx
+    info = _push(env, 0.5, lid=-20.0)  # pulled up hard: the latch holds
+    assert ctx.joint("lid") < SHUT and info["subtasks"]["press_open"] == "pending"
+    info = _push(env, 0.5, button=2.0)  # a light touch does not press it far enough
+    assert ctx.joint("lid") < SHUT
+    info = _push(env, 0.6, button=6.0)
+    assert ctx.joint("lid") > OPEN and info["subtasks"]["press_open"] == "success"
+    assert info["conditions"]["press_open"]["opened_by_button"]
+    _push(env, 1.0)
+    assert ctx.joint("lid") > 1.05 and ctx.joint("button") < BUTTON_OUT  # sprung open; the button back out
+    _push(env, 1.5, lid=3.0)  # too light to push the button in over the ramp: not shut
+    assert ctx.joint("lid") > SHUT
+    _push(env, 1.5, lid=8.0)
+    _push(env, 1.0)  # let go: it stays shut, latched
+    assert ctx.joint("lid") < SHUT and ctx.joint("button") < BUTTON_OUT
+
+
+def test_a_lid_knocked_open_past_its_latch_fails(trash):
+    env = trash
+    env.data.qpos[env.model.jnt_qposadr[env.model.joint("lid").id]] = 0.3  # forced up, the button never pressed
+    _forward(env)
+    *_, terminated, _, info = env.step(env.hold_action())
+    assert terminated and info["subtasks"]["press_open"] == "failed"
+    assert info["conditions"]["press_open"]["forced_open"] and not info["conditions"]["press_open"]["opened_by_button"]
+
+
+class _Joints:
+    """A constructed physics-rate history of the lid and the button (`TaskContext.samples`)."""
+
+    def __init__(self, lid, button):
+        self.lid, self.button = np.asarray(lid, float), np.asarray(button, float)
+        self.memory: dict = {}
+
+    def sample_times(self):
+        return np.arange(len(self.lid)) * 0.002
+
+    def samples(self, joint, kind):
+        assert kind == "qpos"
+        return {"lid": self.lid, "button": self.button}[joint][:, None]
+
+
+@pytest.mark.parametrize("lid, button, verdict", [
+    ([0.005, 0.005, 0.03, 0.3], [0.0, 0.012, 0.013, 0.01], True),     # pressed, then the lid swings up
+    ([0.005, 0.005, 0.03, 0.3], [0.0, 0.0, 0.0, 0.0], False),         # forced up, the button out
+    ([0.005, 0.03, 0.3], [0.0, 0.004, 0.01], False),                  # half pressed as it is pried up
+    ([0.3, 0.5, 0.8], [0.012, 0.012, 0.012], None),                   # never seen shut
+    ([0.005, 0.3, 0.005], [0.012, 0.012, 0.0], None),                 # opened, then shut again
+    ([0.005, 0.3, 0.005, 0.3], [0.0, 0.0, 0.0, 0.012], True),         # forced, shut, then opened properly
+])
+def test_latch_opening_tells_a_pressed_release_from_a_forced_lid(lid, button, verdict):
+    latch = P.LatchOpening("lid", shut=0.02, release="button", released=0.008)
+    assert latch.verdict(_Joints(lid, button)) is verdict
+
+
+@pytest.mark.parametrize("lid, button, latched", [
+    (0.005, -0.001, True),   # shut, the tooth over the lip
+    (0.0, 0.011, False),     # held down with the button pressed in: it springs open when let go
+    (0.05, -0.001, False),   # resting on the tooth's ramp
+])
+def test_latched_needs_the_lid_shut_and_the_button_out(trash, lid, button, latched):
+    from astribot_gym.tasks.throw_trash import close
+
+    env = trash
+    for joint, value in (("lid", lid), ("button", button)):
+        env.data.qpos[env.model.jnt_qposadr[env.model.joint(joint).id]] = value
+    _forward(env)
+    assert close["latched"](env.ctx) is latched
+
+
+def test_a_cup_in_the_bin_counts_and_one_bounced_out_fails(trash):
+    from astribot_gym.tasks.throw_trash import SUBTASKS, throw
+
+    env, ctx = trash, trash.ctx
+    bin_frame = ctx.position("bin"), ctx.rotation("bin")
+    at = lambda x, y, z: bin_frame[0] + bin_frame[1] @ [x, y, z]  # noqa: E731
+    _set_free(env, "cup", at(0.16, 0.0, 0.075))  # standing on the bin's floor
+    _forward(env)
+    assert throw["inside"](ctx) and throw["released"](ctx) and throw["resting"](ctx) and not SUBTASKS[1].failure(ctx)
+    _set_free(env, "cup", at(0.16, 0.0, 0.57))  # on the rim's level: sticking out of the top
+    _forward(env)
+    assert not throw["inside"](ctx)
+    dof = env.model.jnt_dofadr[env.model.joint("cup").id]
+    _set_free(env, "cup", at(0.16, 0.0, 0.2))
+    env.data.qvel[dof : dof + 3] = [0.0, 0.0, 1.5]  # bouncing up inside: not at rest
+    _forward(env)
+    assert throw["inside"](ctx) and not throw["resting"](ctx)
+    _set_free(env, "cup", at(-0.2, 0.0, 0.03), quat=(0.7071068, 0.7071068, 0.0, 0.0))  # out, on the floor
+    _forward(env)
+    assert throw["cup_on_floor"](ctx) and SUBTASKS[1].failure(ctx)

@@ -18,6 +18,7 @@ TASKS: dict[str, str] = {
     "PickUpToys": "astribot_gym.tasks.pick_up_toys",
     "StoreCatFood": "astribot_gym.tasks.store_cat_food",
     "ThrowToy": "astribot_gym.tasks.throw_toy",
+    "ThrowTrash": "astribot_gym.tasks.throw_trash",
 }
 
 

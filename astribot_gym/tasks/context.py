@@ -49,9 +49,9 @@ class TaskContext:
 
     # ----------------------------------------------------------------------------- physics-rate signals
     def samples(self, body: str, kind: str) -> np.ndarray:
-        """(k, dim) signal `kind` of object `body` (or of the base, for body "base" and kind "pos") at
-        every physics step since the last evaluation; the state now, as one sample, when none was
-        recorded (a state set by hand and forwarded)."""
+        """(k, dim) signal `kind` of object `body` (of mechanism joint `body` for kind "qpos"; of the
+        base, for body "base" and kind "pos") at every physics step since the last evaluation; the
+        state now, as one sample, when none was recorded (a state set by hand and forwarded)."""
         name = BASE_POSITION if (body, kind) == ("base", "pos") else sensor_name(body, kind)
         if len(self.log):
             return self.log.sensor(name)

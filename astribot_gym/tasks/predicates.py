@@ -344,6 +344,58 @@ class ThrownOrLetGoElsewhere:
 
 
 @dataclass(frozen=True)
+class LatchOpening:
+    """How the latched mechanism joint `joint` (a lid, a door) last came open (stateful; judged at every
+    physics step from the joints' "qpos" signals).
+
+    `verdict(ctx)`: None while `joint` is shut (at or below `shut`, rad or m) and until it first is; at
+    the first physics step past `shut` after that, True if the release joint `release` (a button, a
+    handle) was then beyond `released`: opened the way the mechanism opens; False otherwise: forced
+    (pushed, knocked or pried open past its latch). Shutting it again starts a new verdict.
+    """
+
+    joint: str
+    shut: float
+    release: str
+    released: float
+
+    def verdict(self, ctx: TaskContext) -> bool | None:
+        state = ctx.memory.setdefault(self, {"at": -np.inf, "shut": False, "verdict": None})
+        t = ctx.sample_times()
+        new = t > state["at"]
+        positions = ctx.samples(self.joint, "qpos")[new, 0]
+        releases = ctx.samples(self.release, "qpos")[new, 0]
+        for position, release in zip(positions.tolist(), releases.tolist()):
+            if position <= self.shut:
+                state.update(shut=True, verdict=None)
+            elif state["shut"]:
+                state.update(shut=False, verdict=release > self.released)
+        if new.any():
+            state["at"] = float(t[new][-1])
+        return state["verdict"]
+
+
+@dataclass(frozen=True)
+class OpenedByRelease:
+    """`latch`'s joint came open with its release joint operated (`LatchOpening`)."""
+
+    latch: LatchOpening
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        return self.latch.verdict(ctx) is True
+
+
+@dataclass(frozen=True)
+class ForcedOpen:
+    """`latch`'s joint came open without its release joint operated (`LatchOpening`)."""
+
+    latch: LatchOpening
+
+    def __call__(self, ctx: TaskContext) -> bool:
+        return self.latch.verdict(ctx) is False
+
+
+@dataclass(frozen=True)
 class PlacedGently:
     """`placement`'s body was set down: at rest after its release, never fast (`Placement`)."""
 

@@ -163,16 +163,25 @@ class Skills:
         self.head = np.clip([np.arctan2(d[1], d[0]), np.arctan2(-d[2], np.hypot(d[0], d[1]))], low, high)
 
     def approach(
-        self, error: Callable[[], np.ndarray], max_speed: float, steps: int, settle: float
+        self, error: Callable[[], np.ndarray], max_speed: float, steps: int, settle: float,
+        accel: float | None = None,
     ) -> Iterator[np.ndarray]:
         """Drive the base until `error()` (the planar offset (x, y) of where it should be, in the base
-        frame) is within 1 cm: velocity 1.5 /s times the offset, clipped to `max_speed` per axis, at
-        most `steps` control steps; then stop and wait `settle` seconds."""
+        frame, and optionally the heading it should turn by, rad) is within 1 cm (and 0.01 rad):
+        velocity 1.5 /s times the offset, clipped to `max_speed` per axis (m/s, rad/s), changing by at
+        most `accel` (m/s^2, rad/s^2; None: at once) per second, at most `steps` control steps; then
+        stop and wait `settle` seconds."""
         for _ in range(steps):
-            offset = np.append(error(), 0.0)
-            if np.linalg.norm(offset[:2]) < 0.01:
+            offset = np.zeros(3)
+            e = np.asarray(error(), dtype=np.float64)
+            offset[: len(e)] = e
+            if np.linalg.norm(offset[:2]) < 0.01 and abs(offset[2]) < 0.01:
                 break
-            self.base_velocity = np.clip(1.5 * offset, -max_speed, max_speed)
+            velocity = np.clip(1.5 * offset, -max_speed, max_speed)
+            if accel is not None:
+                change = accel * cv.CONTROL_DT
+                velocity = np.clip(velocity, self.base_velocity - change, self.base_velocity + change)
+            self.base_velocity = velocity
             yield self.action()
         self.base_velocity = np.zeros(3)
         yield from self.wait(settle)

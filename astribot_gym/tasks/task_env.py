@@ -13,7 +13,7 @@ from astribot_gym.robot import load_model
 from astribot_gym.tasks import get_task
 from astribot_gym.tasks.context import TaskContext
 from astribot_gym.tasks.environment_state import state_names, state_vector
-from astribot_gym.tasks.object_signals import object_bodies, object_sensors
+from astribot_gym.tasks.object_signals import mechanism_joints, object_bodies, object_sensors
 from astribot_gym.tasks.spec import TaskSpec
 from astribot_gym.tasks.subtask_tracker import SubtaskTracker
 
@@ -77,8 +77,8 @@ class TaskEnv(AstribotEnv):
 
     def _load_model(self, scene_xml):
         """The task scene with the physics-rate signals of its objects (`object_signals`)."""
-        bodies = object_bodies(load_model(scene_xml))
-        return load_model(scene_xml, sensors=object_sensors(bodies))
+        bare = load_model(scene_xml)
+        return load_model(scene_xml, sensors=object_sensors(object_bodies(bare), mechanism_joints(bare)))
 
     def _observation(self) -> dict[str, Any]:
         obs = super()._observation()

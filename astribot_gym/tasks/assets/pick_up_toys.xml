@@ -38,14 +38,14 @@
     <!-- a plush teddy, 0.15 kg: body, head, ears and limbs (soft-looking, irregular); lies on its back -->
     <body name="teddy" pos="0.53 -0.28 0.03">
       <freejoint name="teddy"/>
-      <geom class="toy" name="teddy_body" type="capsule" size="0.03 0.025" euler="0 90 0" mass="0.08" material="plush"/>
+      <geom class="toy" name="teddy_body" type="capsule" size="0.03 0.025" zaxis="1 0 0" mass="0.08" material="plush"/>
       <geom class="toy" name="teddy_head" type="sphere" size="0.03" pos="0.075 0 0" mass="0.03" material="plush"/>
       <geom class="toy" name="teddy_ear_l" type="sphere" size="0.011" pos="0.095 0.022 0.012" mass="0.002" material="plush_dark"/>
       <geom class="toy" name="teddy_ear_r" type="sphere" size="0.011" pos="0.095 -0.022 0.012" mass="0.002" material="plush_dark"/>
-      <geom class="toy" name="teddy_arm_l" type="capsule" size="0.011 0.018" pos="0.02 0.04 -0.01" euler="90 0 0" mass="0.01" material="plush"/>
-      <geom class="toy" name="teddy_arm_r" type="capsule" size="0.011 0.018" pos="0.02 -0.04 -0.01" euler="90 0 0" mass="0.01" material="plush"/>
-      <geom class="toy" name="teddy_leg_l" type="capsule" size="0.013 0.02" pos="-0.06 0.022 -0.012" euler="0 90 0" mass="0.01" material="plush_dark"/>
-      <geom class="toy" name="teddy_leg_r" type="capsule" size="0.013 0.02" pos="-0.06 -0.022 -0.012" euler="0 90 0" mass="0.01" material="plush_dark"/>
+      <geom class="toy" name="teddy_arm_l" type="capsule" size="0.011 0.018" pos="0.02 0.04 -0.01" zaxis="0 1 0" mass="0.01" material="plush"/>
+      <geom class="toy" name="teddy_arm_r" type="capsule" size="0.011 0.018" pos="0.02 -0.04 -0.01" zaxis="0 1 0" mass="0.01" material="plush"/>
+      <geom class="toy" name="teddy_leg_l" type="capsule" size="0.013 0.02" pos="-0.06 0.022 -0.012" zaxis="1 0 0" mass="0.01" material="plush_dark"/>
+      <geom class="toy" name="teddy_leg_r" type="capsule" size="0.013 0.02" pos="-0.06 -0.022 -0.012" zaxis="1 0 0" mass="0.01" material="plush_dark"/>
     </body>
 
     <!-- a toy drum, 0.12 kg: 6.4 cm across, 7 cm tall, standing -->
