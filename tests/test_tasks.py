@@ -49,7 +49,14 @@ def test_same_seed_same_episode_and_different_seeds_differ(name):
 
 
 def test_randomization_stays_in_the_ranges_each_task_declares():
-    from astribot_gym.tasks import organize_shoes, pick_up_toys, store_cat_food, throw_toy, throw_trash
+    from astribot_gym.tasks import (
+        deliver_drink,
+        organize_shoes,
+        pick_up_toys,
+        store_cat_food,
+        throw_toy,
+        throw_trash,
+    )
 
     def shoes(env):
         left, right = (env.ctx.position(s) for s in organize_shoes.SHOES)
@@ -63,7 +70,14 @@ def test_randomization_stays_in_the_ranges_each_task_declares():
                   for i, axis in enumerate("xy")}
         return {**values, **{f"{b}_yaw": _yaw(env.ctx.rotation(b)) for b in ("teddy", "bone", "bin")}}
 
+    def drink(env):
+        table, wall, desk = (env.ctx.position(b) for b in ("table", "wall", "desk"))
+        can = env.ctx.position("drink")
+        return {"table_x": table[0], "table_y": table[1], "drink_x": can[0] - table[0], "drink_y": can[1] - table[1],
+                "wall_x": wall[0], "wall_y": wall[1], "desk_x": desk[0] - wall[0], "desk_y": desk[1] - wall[1]}
+
     readers = {
+        "DeliverDrink": (deliver_drink.RANGES, drink),
         "OrganizeShoes": (organize_shoes.RANGES, shoes),
         "PickUpToys": (pick_up_toys.RANGES, toys),
         "StoreCatFood": (store_cat_food.RANGES, lambda env: {
@@ -629,7 +643,7 @@ def _push(env, seconds: float, lid: float = 0.0, button: float = 0.0) -> dict:
 
 
 def test_the_lid_opens_only_by_its_button_and_clicks_shut(trash):
-    from astribot_gym.tasks.throw_trash import OPEN, SHUT, BUTTON_OUT
+    from astribot_gym.tasks.throw_trash import BUTTON_OUT, OPEN, SHUT
 
     env, ctx = trash, trash.ctx
     info = _push(env, 0.5, lid=-20.0)  # pulled up hard: the latch holds
@@ -720,3 +734,77 @@ def test_a_cup_in_the_bin_counts_and_one_bounced_out_fails(trash):
     _set_free(env, "cup", at(-0.2, 0.0, 0.03), quat=(0.7071068, 0.7071068, 0.0, 0.0))  # out, on the floor
     _forward(env)
     assert throw["cup_on_floor"](ctx) and SUBTASKS[1].failure(ctx)
+
+
+# -------------------------------------------------------------------------------------- DeliverDrink
+@pytest.fixture
+def drink():
+    with closing(_scene("DeliverDrink")) as env:
+        yield env
+
+
+def _turn(env, seconds: float, door: float = 0.0, handle: float = 0.0) -> dict:
+    """Step the held robot `seconds` with a torque `door` (N m, opening +) on the door's hinge and
+    `handle` (N m, pressing the lever down +) on the handle's; returns the last info."""
+    m, d = env.model, env.data
+    info = {}
+    for _ in range(round(seconds / 0.05)):
+        d.qfrc_applied[:] = 0.0
+        d.qfrc_applied[m.jnt_dofadr[m.joint("door").id]] = door
+        d.qfrc_applied[m.jnt_dofadr[m.joint("handle").id]] = handle
+        *_, info = env.step(env.hold_action())
+    d.qfrc_applied[:] = 0.0
+    return info
+
+
+def test_the_door_opens_only_by_its_handle(drink):
+    from astribot_gym.tasks.deliver_drink import OPEN, PRESSED, SHUT
+
+    env, ctx = drink, drink.ctx
+    info = _turn(env, 1.0, door=40.0)  # shoved hard at the lever's radius (~50 N): the latch holds
+    assert ctx.joint("door") < SHUT and info["subtasks"]["open_door"] == "pending"
+    _turn(env, 0.5, handle=0.4)  # the lever half pressed, then shoved: still latched
+    _turn(env, 1.0, door=40.0, handle=0.4)
+    assert ctx.joint("handle") < PRESSED and ctx.joint("door") < SHUT
+    _turn(env, 0.5, handle=1.0)  # pressed down: the tongue clears the keeper
+    assert ctx.joint("handle") > PRESSED
+    info = _turn(env, 1.5, door=10.0, handle=1.0)
+    assert ctx.joint("door") > OPEN and info["subtasks"]["open_door"] == "success"
+    assert info["conditions"]["open_door"]["opened_by_handle"]
+    _turn(env, 0.5)
+    assert ctx.joint("handle") < 0.05  # the lever sprung back up
+
+
+def test_a_door_pushed_past_its_latch_fails(drink):
+    env = drink
+    env.data.qpos[env.model.jnt_qposadr[env.model.joint("door").id]] = 0.3  # forced open, the lever never pressed
+    _forward(env)
+    *_, terminated, _, info = env.step(env.hold_action())
+    assert terminated and info["subtasks"]["open_door"] == "failed"
+    assert info["conditions"]["open_door"]["forced_open"] and not info["conditions"]["open_door"]["opened_by_handle"]
+
+
+def test_a_drink_stands_on_the_desk_in_the_far_room_and_a_spilled_one_fails(drink):
+    from astribot_gym.tasks.deliver_drink import SUBTASKS, placing
+
+    env, ctx = drink, drink.ctx
+    desk, wall = ctx.position("desk"), ctx.position("wall")
+    assert not placing["in_room"](ctx)  # at the start, in front of the wall
+    env.data.qpos[env.robot.qpos_adr[:2]] = wall[:2] + [0.5, 0.1]  # through the doorway, 20 cm past the wall
+    _set_free(env, "drink", desk + [0.0, 0.0, 0.81])  # standing on the desk
+    _forward(env)
+    assert all(placing[k](ctx) for k in ("in_room", "on_desk", "upright", "released", "resting"))
+    assert not SUBTASKS[1].failure(ctx)
+    env.data.qpos[env.robot.qpos_adr[:2]] = wall[:2] + [0.2, 0.1]  # the base's back still in the doorway
+    _forward(env)
+    assert not placing["in_room"](ctx)
+    tilt = 0.3
+    _set_free(env, "drink", desk + [0.0, 0.0, 0.82], quat=(np.cos(tilt / 2), np.sin(tilt / 2), 0.0, 0.0))
+    _forward(env)
+    assert placing["on_desk"](ctx) and not placing["upright"](ctx) and not placing["spilled"](ctx)
+    _set_free(env, "drink", desk + [0.0, 0.0, 0.782], quat=(0.7071068, 0.7071068, 0.0, 0.0))  # lying on the desk
+    _forward(env)
+    assert placing["spilled"](ctx) and SUBTASKS[1].failure(ctx)
+    _set_free(env, "drink", desk + [-0.6, 0.0, 0.06])  # upright, but on the floor
+    _forward(env)
+    assert placing["drink_on_floor"](ctx) and not placing["on_desk"](ctx) and SUBTASKS[1].failure(ctx)

@@ -14,6 +14,7 @@ if TYPE_CHECKING:
     from astribot_gym.tasks.spec import TaskSpec
 
 TASKS: dict[str, str] = {
+    "DeliverDrink": "astribot_gym.tasks.deliver_drink",
     "OrganizeShoes": "astribot_gym.tasks.organize_shoes",
     "PickUpToys": "astribot_gym.tasks.pick_up_toys",
     "StoreCatFood": "astribot_gym.tasks.store_cat_food",

@@ -35,7 +35,7 @@ class PaperTask:
         return Protocol(demos=self.demos, trials=self.trials)
 
 
-#: Keyed by the suite's task names (registered or not yet).
+#: Keyed by the suite's task names.
 PAPER_RESULTS: dict[str, PaperTask] = {
     "DeliverDrink": PaperTask("deliver a drink", 110, 15, 13, (
         PaperSubtask("open the door", 14, 15, mobile=True),

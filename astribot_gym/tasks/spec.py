@@ -68,6 +68,8 @@ class TaskSpec:
         init_keyframe: robot posture at reset.
         environment_state: what a state-based policy observes of the scene (`environment_state`:
             object poses in the base frame, mechanism joints), `observation.environment_state`.
+        render_camera: the camera `render()` shows unless the env is made with another: the robot's
+            `follow` view, or a scene camera where that view is blocked (e.g. by a wall).
     """
 
     name: str
@@ -80,3 +82,4 @@ class TaskSpec:
     episode_seconds: float
     init_keyframe: str = "ready"
     environment_state: tuple["StateEntry", ...] = ()
+    render_camera: str = "follow"
