@@ -345,19 +345,20 @@ def test_info_reports_the_conditions_behind_each_verdict(name):
     env.close()
 
 
-class _Signals:
-    """A constructed physics-rate history of one object (what `TaskContext.samples` returns)."""
+class _History:
+    """A constructed physics-rate history (what `TaskContext.samples` returns): `series[(name, kind)]`
+    holds one value (or row) per 2 ms physics step."""
 
-    def __init__(self, held, speed):
-        self.held, self.speed = np.asarray(held, float), np.asarray(speed, float)
+    def __init__(self, series):
+        self.series = {key: np.asarray(value, float) for key, value in series.items()}
         self.memory: dict = {}
 
     def sample_times(self):
-        return np.arange(len(self.held)) * 0.002
+        return np.arange(len(next(iter(self.series.values())))) * 0.002
 
-    def samples(self, body, kind):
-        return {"touches_robot": self.held[:, None], "vel": np.column_stack([self.speed, 0 * self.speed,
-                                                                            0 * self.speed])}[kind]
+    def samples(self, name, kind):
+        value = self.series[(name, kind)]
+        return value if value.ndim == 2 else value[:, None]
 
 
 @pytest.mark.parametrize("held, speed, verdict", [
@@ -370,7 +371,9 @@ class _Signals:
 ])
 def test_placement_tells_setting_down_from_dropping_and_tossing(held, speed, verdict):
     placement = P.Placement("cat_food", speed=0.5)
-    assert placement.verdict(_Signals(held, speed)) is verdict
+    velocity = np.column_stack([speed, np.zeros(len(speed)), np.zeros(len(speed))])
+    signals = _History({("cat_food", "touches_robot"): held, ("cat_food", "vel"): velocity})
+    assert placement.verdict(signals) is verdict
 
 
 def test_store_needs_both_arms_and_fails_a_one_armed_carry(cat_food):
@@ -671,21 +674,6 @@ def test_a_lid_knocked_open_past_its_latch_fails(trash):
     assert info["conditions"]["press_open"]["forced_open"] and not info["conditions"]["press_open"]["opened_by_button"]
 
 
-class _Joints:
-    """A constructed physics-rate history of the lid and the button (`TaskContext.samples`)."""
-
-    def __init__(self, lid, button):
-        self.lid, self.button = np.asarray(lid, float), np.asarray(button, float)
-        self.memory: dict = {}
-
-    def sample_times(self):
-        return np.arange(len(self.lid)) * 0.002
-
-    def samples(self, joint, kind):
-        assert kind == "qpos"
-        return {"lid": self.lid, "button": self.button}[joint][:, None]
-
-
 @pytest.mark.parametrize("lid, button, verdict", [
     ([0.005, 0.005, 0.03, 0.3], [0.0, 0.012, 0.013, 0.01], True),     # pressed, then the lid swings up
     ([0.005, 0.005, 0.03, 0.3], [0.0, 0.0, 0.0, 0.0], False),         # forced up, the button out
@@ -696,7 +684,7 @@ class _Joints:
 ])
 def test_latch_opening_tells_a_pressed_release_from_a_forced_lid(lid, button, verdict):
     latch = P.LatchOpening("lid", shut=0.02, release="button", released=0.008)
-    assert latch.verdict(_Joints(lid, button)) is verdict
+    assert latch.verdict(_History({("lid", "qpos"): lid, ("button", "qpos"): button})) is verdict
 
 
 @pytest.mark.parametrize("lid, button, latched", [

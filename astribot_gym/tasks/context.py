@@ -81,6 +81,10 @@ class TaskContext:
         p_base, r_base = self.robot.base_pose(self.data)
         return r_base.T @ (np.asarray(point) - p_base)
 
+    def point_in_base(self, body: str, point: np.ndarray) -> np.ndarray:
+        """A point given in `body`'s frame, in the robot's base frame."""
+        return self.in_base(self.position(body) + self.rotation(body) @ np.asarray(point, dtype=np.float64))
+
     def pose_in_base(self, body: str) -> tuple[np.ndarray, np.ndarray]:
         p_base, r_base = self.robot.base_pose(self.data)
         return r_base.T @ (self.position(body) - p_base), r_base.T @ self.rotation(body)

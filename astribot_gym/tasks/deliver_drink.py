@@ -158,26 +158,10 @@ class DeliverDrinkExpert(Expert):
         yield from self.drive_through(s)
         yield from self.place_drink(s)
 
-    # -------------------------------------------------------------------------------------- geometry
     @staticmethod
-    def in_wall(s: Skills, point) -> np.ndarray:
-        """A point of the wall's frame in the base frame."""
-        point = np.asarray(point, dtype=np.float64)
-        return s.ctx.in_base(s.ctx.position(WALL) + s.ctx.rotation(WALL) @ point)
-
-    @staticmethod
-    def wall_axes(s: Skills) -> np.ndarray:
-        """The wall frame's axes in the base frame (columns)."""
-        return s.ctx.pose_in_base(WALL)[1]
-
-    def stand(self, s: Skills, point) -> Iterator[np.ndarray]:
-        """Drive the base to a point of the wall's frame, facing along the wall frame's x."""
-        def error() -> np.ndarray:
-            axes = self.wall_axes(s)
-            goal = self.in_wall(s, [point[0], point[1], 0.0])
-            return np.array([goal[0], goal[1], np.arctan2(axes[1, 0], axes[0, 0])])
-
-        yield from s.approach(error, max_speed=0.35, steps=400, settle=0.3, accel=0.5)
+    def stand(s: Skills, point: list[float]) -> Iterator[np.ndarray]:
+        """Drive the base to the point (x, y) of the wall's frame, heading along the wall frame's x."""
+        yield from s.approach_frame(WALL, point, max_speed=0.35, steps=400, settle=0.3, accel=0.5)
 
     # ---------------------------------------------------------------------------------------- stages
     def pick_drink(self, s: Skills) -> Iterator[np.ndarray]:
@@ -198,13 +182,13 @@ class DeliverDrinkExpert(Expert):
 
     def drive_to_door(self, s: Skills) -> Iterator[np.ndarray]:
         lever = [HINGE[0] + LEAF_NEAR + LEVER_OUT, HINGE[1] + SPINDLE - self.GRASP, HANDLE_HEIGHT]
-        s.look_at(self.in_wall(s, lever))
+        s.look_at(s.ctx.point_in_base(WALL, lever))
         yield from self.stand(s, [lever[0] - 0.55, lever[1] - 0.2])
 
     def unlatch(self, s: Skills) -> Iterator[np.ndarray]:
         """Grasp the lever (jaws across it), press it down along its arc about the spindle, push the door
         ajar by it along the door's arc, let go and back off."""
-        axes = self.wall_axes(s)
+        axes = s.ctx.pose_in_base(WALL)[1]
         spindle = np.array([HINGE[0] + LEAF_NEAR + LEVER_OUT, HINGE[1] + SPINDLE, HANDLE_HEIGHT])
         radius = self.GRASP + s.jitter(0.01)
 
@@ -217,7 +201,7 @@ class DeliverDrinkExpert(Expert):
             turn = np.array([[np.cos(door), np.sin(door), 0.0], [-np.sin(door), np.cos(door), 0.0],
                              [0.0, 0.0, 1.0]])  # the door's rotation: -door about z
             point = turn @ point + HINGE
-            return gripper_pose(self.in_wall(s, point), axes @ (turn @ [1.0, 0.0, 0.0]), axes @ (turn @ jaw))
+            return gripper_pose(s.ctx.point_in_base(WALL, point), axes @ (turn @ [1.0, 0.0, 0.0]), axes @ (turn @ jaw))
 
         s.grippers[0] = 0.0
         yield from s.move({"left": on_lever(0.0, 0.0, 0.12)}, speed=0.4, timeout=6.0, settle=(0.01, 0.05))
@@ -252,7 +236,8 @@ class DeliverDrinkExpert(Expert):
         s.look_at(desk + np.array([0.0, 0.0, DESK_HEIGHT]))
         yield from s.move({"left": gripper_pose([0.2, 0.25, 0.9], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])},
                           speed=0.3, timeout=4.0, settle=None)
-        desk_wall = np.linalg.inv(self.wall_axes(s)) @ (desk - self.in_wall(s, [0.0, 0.0, 0.0]))
+        axes = s.ctx.pose_in_base(WALL)[1]  # the desk in the wall's frame
+        desk_wall = np.linalg.inv(axes) @ (desk - s.ctx.point_in_base(WALL, [0.0, 0.0, 0.0]))
         yield from self.stand(s, [desk_wall[0] - 0.55, desk_wall[1] + 0.1])
         desk = s.ctx.pose_in_base(DESK)[0]
         forward, jaw = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])

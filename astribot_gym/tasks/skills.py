@@ -186,6 +186,19 @@ class Skills:
         self.base_velocity = np.zeros(3)
         yield from self.wait(settle)
 
+    def approach_frame(
+        self, body: str, point: np.ndarray, max_speed: float, steps: int, settle: float,
+        accel: float | None = None,
+    ) -> Iterator[np.ndarray]:
+        """`approach` the point (x, y) of `body`'s frame, turning the base to head along that frame's x
+        axis (e.g. to stand facing a bin or a wall)."""
+        def error() -> np.ndarray:
+            axes = self.ctx.pose_in_base(body)[1]
+            goal = self.ctx.point_in_base(body, [point[0], point[1], 0.0])
+            return np.array([goal[0], goal[1], np.arctan2(axes[1, 0], axes[0, 0])])
+
+        yield from self.approach(error, max_speed, steps, settle, accel)
+
     def drive(self, velocity: np.ndarray, seconds: float) -> Iterator[np.ndarray]:
         """Drive the base at a base-frame velocity (vx, vy, wz) for `seconds`, then stop."""
         self.base_velocity = np.asarray(velocity, dtype=np.float64)

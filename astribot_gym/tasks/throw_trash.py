@@ -169,17 +169,6 @@ class ThrowTrashExpert(Expert):
         yield from self.drop_cup(s)
         yield from self.close_lid(s)
 
-    # -------------------------------------------------------------------------------------- geometry
-    @staticmethod
-    def in_bin(s: Skills, point: np.ndarray) -> np.ndarray:
-        """A point of the bin's frame in the base frame."""
-        return s.ctx.in_base(s.ctx.position(BIN) + s.ctx.rotation(BIN) @ np.asarray(point))
-
-    @staticmethod
-    def bin_axes(s: Skills) -> np.ndarray:
-        """The bin frame's axes in the base frame (columns)."""
-        return s.ctx.pose_in_base(BIN)[1]
-
     # ---------------------------------------------------------------------------------------- stages
     def pick_cup(self, s: Skills) -> Iterator[np.ndarray]:
         cup = s.ctx.pose_in_base(CUP)[0]
@@ -200,20 +189,16 @@ class ThrowTrashExpert(Expert):
     def drive_to_bin(self, s: Skills) -> Iterator[np.ndarray]:
         """Base to STANDOFF in front of the bin's front face and LATERAL to the left of its centre line,
         facing it."""
-        def error() -> np.ndarray:
-            axes = self.bin_axes(s)
-            stand = self.in_bin(s, [-self.STANDOFF, self.LATERAL, 0.0])
-            return np.array([stand[0], stand[1], np.arctan2(axes[1, 0], axes[0, 0])])
-
-        s.look_at(self.in_bin(s, [0.0, 0.0, 0.5]))
-        yield from s.approach(error, max_speed=0.4, steps=300, settle=0.5, accel=0.5)
+        s.look_at(s.ctx.point_in_base(BIN, [0.0, 0.0, 0.5]))
+        yield from s.approach_frame(BIN, [-self.STANDOFF, self.LATERAL], max_speed=0.4, steps=300, settle=0.5,
+                                    accel=0.5)
 
     def press_button(self, s: Skills) -> Iterator[np.ndarray]:
         """Closed right gripper, jaws vertical, fingertips on the cap; push it in to its stop, hold until
         the lid has swung open, back off."""
-        axes = self.bin_axes(s)
+        axes = s.ctx.pose_in_base(BIN)[1]
         push, up = axes[:, 0], axes[:, 2]
-        face = self.in_bin(s, BUTTON_FACE)
+        face = s.ctx.point_in_base(BIN, BUTTON_FACE)
         s.look_at(face)
         s.grippers[1] = 1.0
 
@@ -231,8 +216,8 @@ class ThrowTrashExpert(Expert):
 
     def drop_cup(self, s: Skills) -> Iterator[np.ndarray]:
         """The cup over the front half of the opening, its bottom 8 cm above the rim; let go; the hand back."""
-        forward = self.bin_axes(s)[:, 0]
-        over = self.in_bin(s, [0.09 + s.jitter(0.03), 0.05 + s.jitter(0.03), 0.66])
+        forward = s.ctx.pose_in_base(BIN)[1][:, 0]
+        over = s.ctx.point_in_base(BIN, [0.09 + s.jitter(0.03), 0.05 + s.jitter(0.03), 0.66])
         s.look_at(over - np.array([0.0, 0.0, 0.3]))
         yield from s.move({"left": gripper_pose(over, forward, [0.0, 1.0, 0.0])}, speed=0.3, timeout=6.0,
                           settle=(0.01, 0.05))
@@ -245,7 +230,7 @@ class ThrowTrashExpert(Expert):
         """Right gripper pointing down, over the lid's front edge to behind it, then along the lid's arc
         `radius` from the hinge, its fingers a little into the lid's top face, until the lip is under the
         tooth (CLICKED); then straight up off it (leaning on the shut lid would tip the robot)."""
-        axes = self.bin_axes(s)
+        axes = s.ctx.pose_in_base(BIN)[1]
         side = -0.05 + s.jitter(0.03)
         radius = 0.26 + s.jitter(0.03)
         down = -axes[:, 2]
@@ -257,10 +242,10 @@ class ThrowTrashExpert(Expert):
                 + clearance * np.array([si, 0.0, c])
 
         def pose(point: np.ndarray) -> np.ndarray:
-            return gripper_pose(self.in_bin(s, point) - self.FINGERTIP * down, down, axes[:, 0])
+            return gripper_pose(s.ctx.point_in_base(BIN, point) - self.FINGERTIP * down, down, axes[:, 0])
 
         angle = s.ctx.joint(LID)
-        s.look_at(self.in_bin(s, HINGE + [-0.15, 0.0, 0.2]))
+        s.look_at(s.ctx.point_in_base(BIN, HINGE + [-0.15, 0.0, 0.2]))
         over = fingertips(angle, 0.06)
         over[0] = HINGE[0] - (LID_LENGTH + 0.03) * np.cos(angle)
         over[2] = HINGE[2] + LID_LENGTH * np.sin(angle) + 0.1
