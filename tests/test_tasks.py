@@ -182,11 +182,15 @@ def test_scenes_have_no_attachment_constraints_or_mocap(name):
     env.close()
 
 
+@pytest.mark.parametrize("seeds, needed", [
+    pytest.param(3, 3, id="3-seeds"),
+    pytest.param(10, 9, id="10-seeds", marks=pytest.mark.slow),
+])
 @pytest.mark.parametrize("name", TASK_NAMES)
-def test_scripted_expert_solves_ten_seeds(name):
-    """The expert solves the task without tipping the robot (a tip fails the episode)."""
+def test_scripted_expert_solves_its_seeds(name, seeds, needed):
+    """The expert solves the task on seeds 0.. without tipping the robot (a tip fails the episode)."""
     successes = []
-    for seed in range(10):
+    for seed in range(seeds):
         env = gym.make(f"Astribot/{name}-v0", cameras=())
         obs, _ = env.reset(seed=seed)
         expert = env.unwrapped.task.expert()
@@ -197,7 +201,7 @@ def test_scripted_expert_solves_ten_seeds(name):
                 break
         successes.append(info["is_success"])
         env.close()
-    assert sum(successes) >= 9, successes
+    assert sum(successes) >= needed, successes
 
 
 # ------------------------------------------------------------------ predicates on constructed states
