@@ -201,7 +201,8 @@ class DeliverDrinkExpert(Expert):
             turn = np.array([[np.cos(door), np.sin(door), 0.0], [-np.sin(door), np.cos(door), 0.0],
                              [0.0, 0.0, 1.0]])  # the door's rotation: -door about z
             point = turn @ point + HINGE
-            return gripper_pose(s.ctx.point_in_base(WALL, point), axes @ (turn @ [1.0, 0.0, 0.0]), axes @ (turn @ jaw))
+            return gripper_pose(s.ctx.point_in_base(WALL, point), axes @ (turn @ [1.0, 0.0, 0.0]),
+                                axes @ (turn @ jaw))
 
         s.grippers[0] = 0.0
         yield from s.move({"left": on_lever(0.0, 0.0, 0.12)}, speed=0.4, timeout=6.0, settle=(0.01, 0.05))

@@ -215,15 +215,16 @@ class ThrowTrashExpert(Expert):
         yield from s.move({"right": at(-0.1)}, speed=0.3, timeout=3.0, settle=None)
 
     def drop_cup(self, s: Skills) -> Iterator[np.ndarray]:
-        """The cup over the front half of the opening, its bottom 8 cm above the rim; let go; the hand back."""
+        """The cup over the front half of the opening, its bottom 8 cm above the rim; let go; the hand
+        back."""
         forward = s.ctx.pose_in_base(BIN)[1][:, 0]
         over = s.ctx.point_in_base(BIN, [0.09 + s.jitter(0.03), 0.05 + s.jitter(0.03), 0.66])
         s.look_at(over - np.array([0.0, 0.0, 0.3]))
         yield from s.move({"left": gripper_pose(over, forward, [0.0, 1.0, 0.0])}, speed=0.3, timeout=6.0,
                           settle=(0.01, 0.05))
         yield from s.grip({"left": 0.0}, seconds=0.6)
-        yield from s.move({"left": gripper_pose([0.3, 0.3, 0.75], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])}, speed=0.3,
-                          timeout=4.0, settle=None)
+        yield from s.move({"left": gripper_pose([0.3, 0.3, 0.75], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])},
+                          speed=0.3, timeout=4.0, settle=None)
         yield from s.wait(0.5)
 
     def close_lid(self, s: Skills) -> Iterator[np.ndarray]:
@@ -253,7 +254,8 @@ class ThrowTrashExpert(Expert):
         behind = fingertips(angle, 0.06)
         behind[2] = over[2]
         yield from s.move({"right": pose(behind)}, speed=0.3, timeout=4.0, settle=(0.02, 0.1))
-        yield from s.move({"right": pose(fingertips(angle, 0.03))}, speed=0.2, timeout=4.0, settle=(0.02, 0.1))
+        yield from s.move({"right": pose(fingertips(angle, 0.03))}, speed=0.2, timeout=4.0,
+                          settle=(0.02, 0.1))
         target = angle
         for _ in range(round(8.0 / cv.CONTROL_DT)):  # the target leads the lid by at most 0.05 rad
             if s.ctx.joint(LID) < CLICKED:
