@@ -250,6 +250,17 @@ class ReleasedInFlight:
         return self.landing.release_time(ctx) is not None
 
 
+def _unseen(ctx: TaskContext, state: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The recorded physics-step times and the mask of those a stateful predicate has not judged yet
+    (`state["at"]`: the last judged time), which it marks judged: each physics step is judged once,
+    however often the predicate is called."""
+    t = ctx.sample_times()
+    new = t > state["at"]
+    if new.any():
+        state["at"] = float(t[new][-1])
+    return t, new
+
+
 @dataclass(frozen=True)
 class Placement:
     """How `body` was last let go of (stateful; judged at every physics step).
@@ -266,8 +277,7 @@ class Placement:
 
     def verdict(self, ctx: TaskContext) -> bool | None:
         state = ctx.memory.setdefault(self, {"at": -np.inf, "fast": False, "verdict": None, "held": False})
-        t = ctx.sample_times()
-        new = t > state["at"]  # each physics step is judged once, however often this is called
+        t, new = _unseen(ctx, state)
         held = ctx.samples(self.body, "touches_robot")[new, 0] > 0
         speed = np.linalg.norm(ctx.samples(self.body, "vel")[new], axis=1)
         for is_held, v in zip(held.tolist(), speed.tolist()):
@@ -279,8 +289,6 @@ class Placement:
                     state["verdict"] = False
                 elif v < self.rest_speed:
                     state["verdict"] = True
-        if new.any():
-            state["at"] = float(t[new][-1])
         return state["verdict"]
 
 
@@ -303,8 +311,7 @@ class LetGoInto:
 
     def verdict(self, ctx: TaskContext) -> bool | None:
         state = ctx.memory.setdefault(self, {"at": -np.inf, "held": False, "verdict": None, "since": None})
-        t = ctx.sample_times()
-        new = t > state["at"]
+        t, new = _unseen(ctx, state)
         held = ctx.samples(self.body, "touches_robot")[new, 0] > 0
         positions, velocities = ctx.samples(self.body, "pos")[new], ctx.samples(self.body, "vel")[new]
         for time, is_held, position, velocity in zip(t[new].tolist(), held.tolist(), positions, velocities):
@@ -318,8 +325,6 @@ class LetGoInto:
             elif not is_held and state["held"]:
                 slow = float(np.linalg.norm(velocity)) < self.speed
                 state.update(held=False, verdict=slow and in_box_site(ctx, self.region, position))
-        if new.any():
-            state["at"] = float(t[new][-1])
         return state["verdict"]
 
 
@@ -361,8 +366,7 @@ class LatchOpening:
 
     def verdict(self, ctx: TaskContext) -> bool | None:
         state = ctx.memory.setdefault(self, {"at": -np.inf, "shut": False, "verdict": None})
-        t = ctx.sample_times()
-        new = t > state["at"]
+        t, new = _unseen(ctx, state)
         positions = ctx.samples(self.joint, "qpos")[new, 0]
         releases = ctx.samples(self.release, "qpos")[new, 0]
         for position, release in zip(positions.tolist(), releases.tolist()):
@@ -370,8 +374,6 @@ class LatchOpening:
                 state.update(shut=True, verdict=None)
             elif state["shut"]:
                 state.update(shut=False, verdict=release > self.released)
-        if new.any():
-            state["at"] = float(t[new][-1])
         return state["verdict"]
 
 
