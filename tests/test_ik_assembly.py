@@ -74,7 +74,10 @@ def reference_step(ik: WholeBodyIK, q: np.ndarray, targets, posture: np.ndarray,
     configuration.update(q)
     for arm, (position, rotation) in targets.items():
         ik.frame_tasks[arm].set_target(mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), position))
-    ik.posture_task.set_target(posture)
+    posture_cost = np.zeros(model.nv)
+    posture_cost[ik.free_dofs] = np.sqrt(ik.posture_weight)
+    posture_task = mink.PostureTask(model, cost=posture_cost)
+    posture_task.set_target(posture)
     velocities = {n: config.velocity_scale * model.actuator(n).ctrlrange[1] for n in IK_DOFS}
     collision = dict(gain=config.collision_rate / config.rate_hz**2,
                      collision_detection_distance=config.collision_detection_distance)
@@ -87,7 +90,7 @@ def reference_step(ik: WholeBodyIK, q: np.ndarray, targets, posture: np.ndarray,
                                      minimum_distance_from_collisions=config.floor_min_distance, **collision),
         ik.com_limit,
     ]
-    problem = mink.build_ik(configuration, [*ik.frame_tasks.values(), ik.posture_task], dt, config.damping, limits)
+    problem = mink.build_ik(configuration, [*ik.frame_tasks.values(), posture_task], dt, config.damping, limits)
     free = ik.free_dofs
     G, h = problem.G[:, free], problem.h
     keep = G.any(axis=1)

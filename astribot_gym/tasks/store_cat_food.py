@@ -244,7 +244,9 @@ class StoreCatFoodExpert(Expert):
         yield from s.move({"left": lifted}, speed=0.5, timeout=4.0, settle=(0.03, 0.2))
         yield from s.move({"left": push_pose(angle, 0.1, z_over)}, speed=0.5, timeout=4.0, settle=(0.02, 0.1))
         yield from s.move({"left": push_pose(angle, 0.1, z_push)}, speed=0.3, timeout=4.0, settle=(0.02, 0.1))
-        while angle > down_to:
+        # until the door is nearly shut: it swings on to its stop by itself, and a hand still sweeping
+        # then runs into the shut door (hundreds of newtons on a bent-over robot)
+        while angle > down_to and s.ctx.joint(DOOR) > down_to:
             angle = min(angle, s.ctx.joint(DOOR) + 0.05) - 0.3 * cv.CONTROL_DT
             yield s.action({"left": push_pose(max(angle, down_to), 0.03, z_push)})
         # back away from the door's face first, then up: never lean on the shut door

@@ -3,7 +3,30 @@
 from __future__ import annotations
 
 import mujoco
+import numba
 import numpy as np
+
+
+@numba.njit(cache=True)
+def _at_risk(xpos0: np.ndarray, xmat0: np.ndarray, xpos1: np.ndarray, xmat1: np.ndarray, geoms: np.ndarray,
+             rbound: np.ndarray, pair_geoms: np.ndarray, distances: np.ndarray, floor: float) -> np.ndarray:
+    """Indices of the pairs with distance - delta_1 - delta_2 < floor, delta_g the displacement bound of
+    geom `geoms[g]` between poses 0 and 1 (see `CollisionStepGuard`)."""
+    moved = np.empty(len(geoms))
+    for i in range(len(geoms)):
+        g = geoms[i]
+        dx, dy, dz = xpos1[g, 0] - xpos0[g, 0], xpos1[g, 1] - xpos0[g, 1], xpos1[g, 2] - xpos0[g, 2]
+        trace = 0.0  # tr(R0^T R1) = 1 + 2 cos(theta)
+        for k in range(9):
+            trace += xmat0[g, k] * xmat1[g, k]
+        moved[i] = np.sqrt(dx * dx + dy * dy + dz * dz) + rbound[i] * np.sqrt(max(3.0 - trace, 0.0))
+    out = np.empty(len(pair_geoms), np.int64)
+    count = 0
+    for p in range(len(pair_geoms)):
+        if distances[p] - moved[pair_geoms[p, 0]] - moved[pair_geoms[p, 1]] < floor:
+            out[count] = p
+            count += 1
+    return out[:count]
 
 
 class CollisionStepGuard:
@@ -39,7 +62,8 @@ class CollisionStepGuard:
     ):
         self.model = model
         self.data = mujoco.MjData(model)
-        self.pairs = np.array(geom_id_pairs, dtype=int).reshape(-1, 2)
+        self.pairs = np.array(geom_id_pairs, dtype=np.int64).reshape(-1, 2)
+        self._pair_list = [(int(a), int(b)) for a, b in self.pairs]
         self.floor = floor
         self.max_halvings = max_halvings
         self.geoms, local = np.unique(self.pairs, return_inverse=True)
@@ -55,23 +79,17 @@ class CollisionStepGuard:
         `distances` are the pairs' distances in `data`, exact below `floor` (a lower bound elsewhere):
         `CollisionLimit.distances` of the same configuration.
         """
-        g = self.geoms
-        x0, r0 = data.geom_xpos[g], data.geom_xmat[g]
+        model, trial, pairs = self.model, self.data, self._pair_list
         required = np.minimum(distances, self.floor) - 1e-9
-        q_next = np.empty(self.model.nq)
         for k in range(self.max_halvings + 1):
             alpha = 0.5**k
-            q_next[:] = data.qpos
-            mujoco.mj_integratePos(self.model, q_next, dq, alpha)
-            self.data.qpos[:] = q_next
-            mujoco.mj_kinematics(self.model, self.data)
-            dx = self.data.geom_xpos[g] - x0
-            trace = np.einsum("gi,gi->g", r0, self.data.geom_xmat[g])  # tr(R0^T R1) = 1 + 2 cos(theta)
-            moved = np.sqrt(np.einsum("gi,gi->g", dx, dx)) + self._rbound * np.sqrt(np.maximum(3.0 - trace, 0.0))
-            at_risk = np.flatnonzero(distances - moved[self._pair_geoms].sum(axis=1) < self.floor)
+            trial.qpos[:] = data.qpos
+            mujoco.mj_integratePos(model, trial.qpos, dq, alpha)
+            mujoco.mj_kinematics(model, trial)
+            at_risk = _at_risk(data.geom_xpos, data.geom_xmat, trial.geom_xpos, trial.geom_xmat, self.geoms,
+                               self._rbound, self._pair_geoms, distances, self.floor)
             if all(
-                mujoco.mj_geomDistance(self.model, self.data, int(self.pairs[i, 0]), int(self.pairs[i, 1]),
-                                       self.floor, None) >= required[i]
+                mujoco.mj_geomDistance(model, trial, *pairs[i], self.floor, None) >= required[i]
                 for i in at_risk.tolist()
             ):
                 self.backoffs += k > 0

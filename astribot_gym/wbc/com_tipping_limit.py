@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import mink
 import mujoco
+import numba
 import numpy as np
 
 #: Wheel contact rectangle of the S1 base in the base frame (m): front wheels at x = +0.216,
@@ -52,7 +53,7 @@ class ComTippingLimit(mink.Limit):
             start, count = model.body_dofadr[body], model.body_dofnum[body]
             root_dofs.extend(range(start, start + count))
             body = model.body_parentid[body]
-        self._root_dofs = np.array(root_dofs, dtype=int)
+        self._root_dofs = np.array(root_dofs, dtype=np.int64)
         self._jac = np.zeros((3, model.nv))
 
     def com_in_root_frame(self, data: mujoco.MjData) -> np.ndarray:
@@ -68,9 +69,31 @@ class ComTippingLimit(mink.Limit):
         del dt  # the bound is positional
         data = configuration.data
         mujoco.mj_jacSubtreeCom(self.model, data, self._jac, self.root)
-        rot = data.xmat[self.root].reshape(3, 3)
-        jac_xy = (rot.T @ self._jac)[:2]
-        jac_xy[:, self._root_dofs] = 0.0
-        G = self.normals @ jac_xy
-        h = self.gain * np.maximum(self.slack(data), 0.0)
+        com = data.subtree_com[self.root] - data.xpos[self.root]
+        G, h = _polygon_rows(self._jac, data.xmat[self.root], com, self.normals, self.offsets - self.margin,
+                             self._root_dofs, self.gain)
         return mink.Constraint(G=G, h=h)
+
+
+@numba.njit(cache=True)
+def _polygon_rows(jac: np.ndarray, xmat: np.ndarray, com: np.ndarray, normals: np.ndarray,
+                  offsets: np.ndarray, root_dofs: np.ndarray, gain: float) -> tuple[np.ndarray, np.ndarray]:
+    """`ComTippingLimit`'s rows: G = N (R^T J)_xy with the root's DoF columns zeroed and
+    h = gain max(0, d - N (R^T c)_xy), from the world COM Jacobian J (3, nv), the root's row-major
+    rotation R, the COM c relative to the root, edge normals N and shrunk offsets d."""
+    nv = jac.shape[1]
+    G = np.empty((len(offsets), nv))
+    h = np.empty(len(offsets))
+    local = np.empty(2)
+    for a in range(2):  # (R^T c)_a = sum_i R[i, a] c_i
+        local[a] = xmat[a] * com[0] + xmat[3 + a] * com[1] + xmat[6 + a] * com[2]
+    for e in range(len(offsets)):
+        for k in range(nv):
+            G[e, k] = 0.0
+            for a in range(2):
+                local_jac = xmat[a] * jac[0, k] + xmat[3 + a] * jac[1, k] + xmat[6 + a] * jac[2, k]
+                G[e, k] += normals[e, a] * local_jac
+        for k in root_dofs:
+            G[e, k] = 0.0
+        h[e] = gain * max(offsets[e] - normals[e, 0] * local[0] - normals[e, 1] * local[1], 0.0)
+    return G, h

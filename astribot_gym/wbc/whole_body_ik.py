@@ -9,6 +9,7 @@ import warnings
 import daqp
 import mink
 import mujoco
+import numba
 import numpy as np
 import qpsolvers
 from scipy import sparse
@@ -52,7 +53,7 @@ def ik_model() -> mujoco.MjModel:
 
 
 class WholeBodyIK:
-    r"""One differential-IK step for the S1's torso, head and arms (20 DoF), assembled by mink.
+    r"""One differential-IK step for the S1's torso, head and arms (20 DoF), on mink's tasks.
 
     Each call solves, over the joint displacement :math:`\Delta q` of the free DoF,
 
@@ -63,10 +64,12 @@ class WholeBodyIK:
     pulling torso and head to their commanded posture and the arms to a nominal posture, and LM damping,
     subject to the joint range, velocity (fact-table) and acceleration limits (`JointBoxLimit`: the
     QP's variable bounds), collision avoidance between the arm, torso, head and base geoms
-    (`CollisionLimit`) and between the arms and the floor (mink's), and `ComTippingLimit`. Base pose
-    and fingers are frozen at their given values, so the QP is reduced to the 20 free DoF before DAQP
-    (called directly) or another qpsolvers backend solves it; general rows that no step within the
-    bounds can violate are dropped.
+    and between the arms and the floor (`CollisionLimit`), and `ComTippingLimit`. Base pose
+    and fingers are frozen at their given values, so the QP is assembled over the 20 free DoF (the
+    objective `mink.build_ik` would build, restricted to them) before DAQP (called directly) or another
+    qpsolvers backend solves it; general rows that no step within the bounds can violate are dropped.
+    The limits' rows, that row filter and the step guard's bound are compiled loops (numba): at 100 to
+    250 solves a second, NumPy's per-call overhead on these small arrays was most of a solve's time.
     Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
     harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
     limit needs brake harder; if that fails too, the step returns zero velocity (hold) and counts a
@@ -85,8 +88,6 @@ class WholeBodyIK:
         self.qpos_adr = {n: int(m.jnt_qposadr[m.joint(n).id]) for n in cv.DOF_NAMES[:23]}
         self.free_dofs = np.array([m.jnt_dofadr[m.joint(n).id] for n in IK_DOFS])
         self.free_qpos = np.array([self.qpos_adr[n] for n in IK_DOFS])
-        #: Flat indices of the free DoF's block of an (nv, nv) matrix.
-        self._free_block = (self.free_dofs[:, None] * m.nv + self.free_dofs[None, :]).ravel()
         self.frame_tasks = {
             arm: mink.FrameTask(
                 f"ee_{arm}", "site", position_cost=config.position_cost,
@@ -94,14 +95,12 @@ class WholeBodyIK:
             )
             for arm in cv.ARMS
         }
-        posture_cost = np.zeros(m.nv)
-        for name in IK_DOFS:
-            dof = m.jnt_dofadr[m.joint(name).id]
-            group = name.split("_")[0]
-            posture_cost[dof] = {
-                "torso": config.torso_posture_cost, "head": config.head_posture_cost, "arm": config.arm_posture_cost
-            }[group]
-        self.posture_task = mink.PostureTask(m, cost=posture_cost)
+        #: Posture weights of the free DoF, squared (the posture task's Hessian is diagonal).
+        self.posture_weight = np.array([
+            {"torso": config.torso_posture_cost, "head": config.head_posture_cost,
+             "arm": config.arm_posture_cost}[name.split("_")[0]] ** 2
+            for name in IK_DOFS
+        ])
         velocities = {n: config.velocity_scale * m.actuator(n).ctrlrange[1] for n in IK_DOFS}
         self.com_limit = ComTippingLimit(m, margin=config.com_margin, gain=config.com_rate / config.rate_hz)
         self.joint_limits = JointBoxLimit(
@@ -119,7 +118,7 @@ class WholeBodyIK:
         #: Limits with general rows (the joint limits are the QP's bounds).
         self.limits = [
             self.self_collision,
-            mink.CollisionAvoidanceLimit(
+            CollisionLimit(
                 m,
                 floor_pairs(m),
                 gain=config.collision_rate / config.rate_hz**2,
@@ -153,39 +152,64 @@ class WholeBodyIK:
             dt: time step of the solve (s).
         """
         self.solves += 1
-        self.configuration.update(q)
+        configuration = self.configuration
+        configuration.update(q)
         for arm, (position, rotation) in ee_targets.items():
-            target = mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), position)
-            self.frame_tasks[arm].set_target(target)
-        self.posture_task.set_target(posture)
-        tasks = [*self.frame_tasks.values(), self.posture_task]
-        problem = mink.build_ik(self.configuration, tasks, dt, self.config.damping, self.limits)
+            wxyz_xyz = np.empty(7)
+            mujoco.mju_mat2Quat(wxyz_xyz[:4], rotation.reshape(9))
+            wxyz_xyz[4:] = position
+            self.frame_tasks[arm].set_target(mink.SE3(wxyz_xyz))
+        P, c = self._objective(q, posture)
+        inequalities = [limit.compute_qp_inequalities(configuration, dt) for limit in self.limits]
+        G = np.vstack([r.G for r in inequalities])
+        h = np.concatenate([r.h for r in inequalities])
         lb, ub = self.joint_limits.bounds(q, dt)
         acceleration = self.joint_limits.acceleration(dt)
-        x = self._solve_reduced(problem, lb, ub, acceleration)
+        x = self._solve_reduced(P, c, G, h, lb, ub, acceleration)
         if x is None:  # the acceleration bound conflicts with a safety limit: brake harder where needed
             self.braking_fallbacks += 1
-            x = self._solve_reduced(problem, lb, ub, acceleration, soft_weight=self.config.braking_weight)
+            x = self._solve_reduced(P, c, G, h, lb, ub, acceleration, soft_weight=self.config.braking_weight)
         if x is None:
             self.failures += 1
             x = np.zeros(len(self.free_dofs))
         step = np.zeros(self.model.nv)
         step[self.free_dofs] = x
-        fraction = self.collision_guard.step_fraction(self.configuration.data, step, self.self_collision.distances)
+        fraction = self.collision_guard.step_fraction(configuration.data, step, self.self_collision.distances)
         velocity = x * fraction / dt
         self.joint_limits.record(velocity)
         return velocity
 
+    def _objective(self, q: np.ndarray, posture: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r"""(P, c) of :math:`\frac{1}{2} x^T P x + c^T x` over the free DoF: what `mink.build_ik` assembles
+        from the frame tasks (their weighted residuals :math:`W_a, w_a`, LM terms :math:`\mu_a`), a
+        `mink.PostureTask` with these DoF's costs (Jacobian I, error :math:`q - q^\star`) and the damping,
+        restricted to the free DoF:
+
+        .. math:: P = W^T W + \mathrm{diag}(c_p^2) + (\lambda + \textstyle\sum_a \mu_a) I, \quad
+                  c = -W^T w + c_p^2 \odot (q - q^\star)
+        """
+        residuals = [task.compute_qp_residual(self.configuration) for task in self.frame_tasks.values()]
+        W = np.vstack([r[0] for r in residuals])[:, self.free_dofs]
+        w = np.concatenate([r[1] for r in residuals])
+        P = W.T @ W
+        P.flat[:: len(P) + 1] += self.posture_weight + (self.config.damping + sum(r[2] for r in residuals))
+        c = self.posture_weight * (q[self.free_qpos] - posture[self.free_qpos]) - w @ W
+        return P, c
+
     def _solve_reduced(
         self,
-        problem: qpsolvers.Problem,
+        P: np.ndarray,
+        c: np.ndarray,
+        G: np.ndarray,
+        h: np.ndarray,
         lb: np.ndarray,
         ub: np.ndarray,
         acceleration: tuple[np.ndarray, np.ndarray],
         soft_weight: float | None = None,
     ) -> np.ndarray | None:
-        """Solve `problem` over the free DoF only, within the bounds `lb`, `ub` and the `acceleration`
-        bounds (lower, upper); None if there is no solution.
+        """Solve min 1/2 x^T P x + c^T x s.t. G x <= h over the free DoF (G has a column per DoF of the
+        model; the free DoF's are used) within the bounds `lb`, `ub` and the `acceleration` bounds
+        (lower, upper); None if there is no solution.
 
         With `soft_weight` W the acceleration bounds get slack variables s >= 0 costing (W / 2) ||s||^2
         (acc_lb - s <= x <= acc_ub + s): the acceleration limit then gives way only as much as the
@@ -194,17 +218,13 @@ class WholeBodyIK:
         Rows that no x within the bounds can violate, max_{lb <= x <= ub} g^T x = sum_j max(g_j lb_j,
         g_j ub_j) <= h, are left out: the feasible set is the same, the QP smaller.
         """
-        free = self.free_dofs
-        n = len(free)
-        G, h = problem.G[:, free], problem.h
-        P, c = problem.P.take(self._free_block).reshape(n, n), problem.q[free]
+        n = len(c)
         acc_lb, acc_ub = acceleration
         if soft_weight is None:
             lb, ub = np.maximum(lb, acc_lb), np.minimum(ub, acc_ub)
             if (lb > ub).any():
                 return None
-        binding = np.maximum(G * lb, G * ub).sum(axis=1) > h  # the bounds are finite (velocity limits)
-        G, h = G[binding], h[binding]
+        G, h = _binding_rows(G, h, self.free_dofs, lb, ub)
         if soft_weight is not None:
             eye = np.eye(n)
             P = np.block([[P, np.zeros((n, n))], [np.zeros((n, n)), soft_weight * eye]])
@@ -224,6 +244,28 @@ class WholeBodyIK:
         if x is None or not np.isfinite(x).all():
             return None
         return x[:n]
+
+
+@numba.njit(cache=True)
+def _binding_rows(G: np.ndarray, h: np.ndarray, columns: np.ndarray, lb: np.ndarray,
+                  ub: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rows of G x <= h, restricted to `columns` (x = the step of those DoF), that some x within
+    lb <= x <= ub (finite) violates: max_x g^T x = sum_j max(g_j lb_j, g_j ub_j) > h."""
+    keep = np.empty(len(h), np.int64)
+    count = 0
+    for i in range(len(h)):
+        reach = 0.0
+        for j in range(len(columns)):
+            g = G[i, columns[j]]
+            reach += max(g * lb[j], g * ub[j])
+        if reach > h[i]:
+            keep[count] = i
+            count += 1
+    out = np.empty((count, len(columns)))
+    for r in range(count):
+        for j in range(len(columns)):
+            out[r, j] = G[keep[r], columns[j]]
+    return out, h[keep[:count]]
 
 
 #: DAQP's "no bound".
