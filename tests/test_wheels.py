@@ -81,7 +81,7 @@ def wheels(tmp_path_factory) -> dict[str, Path]:
 def test_env_wheel_ships_every_package_and_asset(wheels):
     names = set(zipfile.ZipFile(wheels["env"]).namelist())
     sources = {p.relative_to(ROOT).as_posix() for p in (ROOT / "astribot_gym").rglob("*")
-               if p.suffix in (".py", ".xml") and "__pycache__" not in p.parts}
+               if p.suffix in (".py", ".xml", ".html", ".js") and "__pycache__" not in p.parts}
     assert sources <= names, sorted(sources - names)
     assert not any(n.startswith(("tasks/", "tests/", "benchmarks/")) for n in names)
 

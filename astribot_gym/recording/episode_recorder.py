@@ -24,14 +24,16 @@ class EpisodeRecord:
     subtasks: dict[str, str] = field(default_factory=dict)
 
 
-def actions_of_step(env, targets_before: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Every representation of the step `env` just executed (env: a TaskEnv in EE mode).
+def actions_of_step(env, targets_before: dict[str, np.ndarray],
+                    applied: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """Every representation of the step `env` just executed (env: a TaskEnv in EE mode); `applied` is
+    that step's action in the controller's representation (default `env.applied_action`).
 
     The EE columns differ only in the arm blocks: the applied `ee_delta_ego` deltas, the same motion of
     the controller's targets expressed in the base frame, and the targets themselves. The joint column
     is the base velocity plus the servo targets the step ended at.
     """
-    applied = env.applied_action
+    applied = env.applied_action if applied is None else applied
     targets_after = env.controller.ee_targets
     out = {}
     for representation in cv.EE_REPRESENTATIONS:

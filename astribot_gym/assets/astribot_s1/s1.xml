@@ -118,6 +118,8 @@
       <inertial pos="-0.0492143 0.00543402 0.0219235" mass="47.2478"
                 fullinertia="1.27715 1.49372 1.89254 0.0195218 -0.0270495 -0.00585516"/>
       <camera name="follow" mode="trackcom" pos="2.4 -2.4 1.9" xyaxes="0.7071 0.7071 0 -0.3 0.3 0.905"/>
+      <!-- teleoperation's third-person view: behind and above the base, turning with it -->
+      <camera name="behind" pos="-1.6 0 1.7" xyaxes="0 -1 0 0.6 0 0.8" fovy="60"/>
       <geom class="visual" type="box" size="0.275 0.255 0.06" pos="0 0 0.03"/>
       <geom class="visual_grey" type="box" size="0.22 0.2 0.016" pos="0 0 0.104"/>
       <geom class="visual_dark" type="box" size="0.28 0.26 0.012" pos="0 0 -0.03"/>
