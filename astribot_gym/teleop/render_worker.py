@@ -67,6 +67,8 @@ class RenderWorker(threading.Thread):
 
     def drain(self) -> None:
         """Wait until every submitted frame is rendered."""
+        if not self.is_alive():
+            raise RuntimeError("the render worker is not running (start() it first)")
         self._queue.join()
         if self.error is not None:
             raise RuntimeError("teleoperation rendering failed") from self.error

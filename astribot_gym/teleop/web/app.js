@@ -37,6 +37,7 @@ function showStatus(s) {
     ...Object.entries(s.subtasks).map(([name, state]) => [name, state]),
     ["episode", s.done ? (s.is_success ? "success" : "ended") : "running"],
     ["latency", s.latency_ms === null ? "-" : `${s.latency_ms.toFixed(1)} ms`]];
+  if (s.error) rows.push(["stopped", s.error]);
   document.getElementById("status").innerHTML =
     rows.map(([k, v]) => `<tr><td>${k}</td><td>${v}</td></tr>`).join("");
 }
