@@ -76,14 +76,14 @@ def main() -> None:
     server.stop()
     session.close()
 
-    timings = np.array(server.timings[5:])  # (sent_ms, received_s, commanded_s); skip the warm-up
+    timings = np.array(list(server.timings)[5:])  # (sent_ms, received_s, commanded_s); skip the warm-up
     end_to_end = 1e3 * timings[:, 2] - timings[:, 0]
     receive = 1e3 * (timings[:, 2] - timings[:, 1])
     results = {
         "send_to_command_ms": {"median": float(np.median(end_to_end)), "p99": float(np.percentile(end_to_end, 99)),
                                "max": float(end_to_end.max())},
         "receive_to_command_ms": {"median": float(np.median(receive)), "p99": float(np.percentile(receive, 99))},
-        "messages_sent": sent, "messages_used": int(len(timings)), "tick_hz": ticks / args.seconds,
+        "messages_sent": sent, "messages_used": len(timings), "tick_hz": ticks / args.seconds,
         "tick_overruns": overruns, "goal_ms": GOAL_MS,
         "setup": {"task": args.task, "seconds": args.seconds, "rate_hz": args.rate, "record_cameras": args.record,
                   "cpu": platform.processor() or platform.machine()},

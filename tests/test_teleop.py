@@ -18,8 +18,15 @@ from websockets.asyncio.client import connect
 
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
-from astribot_gym.teleop import (MappingConfig, RenderWorker, TeleopMapping, TeleopRecorder, TeleopServer,
-                                 TeleopSession, parse_input)
+from astribot_gym.teleop import (
+    MappingConfig,
+    RenderWorker,
+    TeleopMapping,
+    TeleopRecorder,
+    TeleopServer,
+    TeleopSession,
+    parse_input,
+)
 from astribot_gym.teleop.mapping import SQUAT_DIRECTION
 
 AT = cv.EE_ACTION_SLICES
@@ -30,8 +37,8 @@ def message(right=None, left=None, sticks=None, buttons=None, device="script") -
     return {"type": "input", "device": device, "hands": hands, "sticks": sticks or {}, "buttons": buttons or {}}
 
 
-def hand(position=(0.0, 0.0, 0.0), rotation=np.eye(3), grip=True, trigger=0.0) -> dict:
-    q = pin.Quaternion(rotation)
+def hand(position=(0.0, 0.0, 0.0), rotation=None, grip=True, trigger=0.0) -> dict:
+    q = pin.Quaternion(np.eye(3) if rotation is None else rotation)
     return {"position": list(position), "quaternion": [q.w, q.x, q.y, q.z], "grip": grip, "trigger": trigger}
 
 
@@ -201,7 +208,6 @@ def test_scripted_teleop_recording_loads_and_replays(tmp_path):
     require("lerobot_policy_duocore")
     import gymnasium as gym
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
-
     from lerobot_policy_duocore.sim import teleop
 
     args = teleop.parse_args(["--task", "ThrowToy", "--record", "--root", str(tmp_path / "ds"), "--resolution", "32",

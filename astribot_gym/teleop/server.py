@@ -8,6 +8,7 @@ import json
 import mimetypes
 import threading
 import time
+from collections import deque
 from dataclasses import replace
 from http import HTTPStatus
 from pathlib import Path
@@ -54,9 +55,9 @@ class TeleopServer:
         self.messages = 0
         self.ticks = 0
         self.overruns = 0
-        #: Per message the control loop used: (its sent_ms, received at, first servo command from it at),
-        #: the last two by `time.perf_counter()` (s).
-        self.timings: list[tuple[float, float, float]] = []
+        #: Per message the control loop used, the last 10 minutes' worth: (its sent_ms, received at,
+        #: first servo command from it at), the last two by `time.perf_counter()` (s).
+        self.timings: deque[tuple[float, float, float]] = deque(maxlen=60_000)
         #: What stopped the control loop, if anything.
         self.error: str | None = None
 
@@ -78,16 +79,16 @@ class TeleopServer:
                 message = _neutral(message)
             try:
                 events = self.session.tick(message, received_at)
+                if received_at is not None:
+                    self.timings.append((message.sent_ms, received_at, self.session.commanded_at))
+                for event in events:
+                    if event == "view":
+                        self.renderer.toggle_view()
+                    else:
+                        self.recorder.handle(event)
             except Exception as error:  # reported in the status; the robot is left where it is
                 self.error = f"{type(error).__name__}: {error}"
                 return
-            if received_at is not None:
-                self.timings.append((message.sent_ms, received_at, self.session.commanded_at))
-            for event in events:
-                if event == "view":
-                    self.renderer.toggle_view()
-                else:
-                    self.recorder.handle(event)
             self.ticks += 1
             next_tick += TICK_DT
             delay = next_tick - time.perf_counter()
