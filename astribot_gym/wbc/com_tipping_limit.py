@@ -69,31 +69,22 @@ class ComTippingLimit(mink.Limit):
         del dt  # the bound is positional
         data = configuration.data
         mujoco.mj_jacSubtreeCom(self.model, data, self._jac, self.root)
-        com = data.subtree_com[self.root] - data.xpos[self.root]
-        G, h = _polygon_rows(self._jac, data.xmat[self.root], com, self.normals, self.offsets - self.margin,
-                             self._root_dofs, self.gain)
+        G = _polygon_rows(self._jac, data.xmat[self.root], self.normals, self._root_dofs)
+        h = self.gain * np.maximum(self.slack(data), 0.0)
         return mink.Constraint(G=G, h=h)
 
 
 @numba.njit(cache=True)
-def _polygon_rows(jac: np.ndarray, xmat: np.ndarray, com: np.ndarray, normals: np.ndarray,
-                  offsets: np.ndarray, root_dofs: np.ndarray, gain: float) -> tuple[np.ndarray, np.ndarray]:
-    """`ComTippingLimit`'s rows: G = N (R^T J)_xy with the root's DoF columns zeroed and
-    h = gain max(0, d - N (R^T c)_xy), from the world COM Jacobian J (3, nv), the root's row-major
-    rotation R, the COM c relative to the root, edge normals N and shrunk offsets d."""
-    nv = jac.shape[1]
-    G = np.empty((len(offsets), nv))
-    h = np.empty(len(offsets))
-    local = np.empty(2)
-    for a in range(2):  # (R^T c)_a = sum_i R[i, a] c_i
-        local[a] = xmat[a] * com[0] + xmat[3 + a] * com[1] + xmat[6 + a] * com[2]
-    for e in range(len(offsets)):
-        for k in range(nv):
-            G[e, k] = 0.0
-            for a in range(2):
-                local_jac = xmat[a] * jac[0, k] + xmat[3 + a] * jac[1, k] + xmat[6 + a] * jac[2, k]
-                G[e, k] += normals[e, a] * local_jac
+def _polygon_rows(jac: np.ndarray, xmat: np.ndarray, normals: np.ndarray,
+                  root_dofs: np.ndarray) -> np.ndarray:
+    """`ComTippingLimit`'s G = N (R^T J)_xy with the root's DoF columns zeroed, from the world COM
+    Jacobian J (3, nv), the root's row-major rotation R and the edge normals N."""
+    G = np.zeros((len(normals), jac.shape[1]))
+    for e in range(len(normals)):
+        for k in range(jac.shape[1]):
+            for a in range(2):  # (R^T J)_ak = sum_i R[i, a] J[i, k]
+                local = xmat[a] * jac[0, k] + xmat[3 + a] * jac[1, k] + xmat[6 + a] * jac[2, k]
+                G[e, k] += normals[e, a] * local
         for k in root_dofs:
             G[e, k] = 0.0
-        h[e] = gain * max(offsets[e] - normals[e, 0] * local[0] - normals[e, 1] * local[1], 0.0)
-    return G, h
+    return G
