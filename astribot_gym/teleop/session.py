@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 
 from astribot_gym import conventions as cv
@@ -60,11 +61,11 @@ class TeleopSession:
         self.reset(seed)
 
     @property
-    def model(self):
+    def model(self) -> mujoco.MjModel:
         return self.u.model
 
     @property
-    def data(self):
+    def data(self) -> mujoco.MjData:
         return self.u.data
 
     def reset(self, seed: int) -> None:

@@ -3,8 +3,9 @@
 The client runs in a browser (a VR headset through WebXR, a gamepad, or keyboard and mouse); --record
 saves the episodes into a LeRobotDataset v3 like `astribot-collect`'s.
 
-Open the printed address in a browser on this machine (a Quest on the same network: start with
---host 0.0.0.0; WebXR needs https or localhost, e.g. `adb reverse tcp:8765 tcp:8765`). Record starts an
+Open the printed address in a browser on this machine. A Quest: WebXR needs a secure origin, so connect
+it over USB with `adb reverse tcp:8765 tcp:8765` (the page is then localhost), or put an https proxy
+in front of `--host 0.0.0.0`. Record starts an
 episode from the next seed, Save writes it (final on disk at once: a killed session loses at most the
 episode being recorded), Discard drops it.
 """
@@ -16,12 +17,16 @@ import signal
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from astribot_gym import conventions as cv
 from astribot_gym.bench.seeds import EVALUATION_SEED_START, check_collection_seeds
 from astribot_gym.tasks import TASKS, get_task
 from astribot_gym.tasks.environment_state import state_names
 from astribot_gym.teleop import RenderWorker, TeleopRecorder, TeleopServer, TeleopSession
+
+if TYPE_CHECKING:
+    from lerobot_policy_duocore.data.episode_writer import EpisodeWriter
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -47,8 +52,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     return args
 
 
-def build(args: argparse.Namespace) -> tuple[TeleopServer, object | None]:
-    """The server (not started) and the dataset writer (None without --record)."""
+def build(args: argparse.Namespace) -> tuple[TeleopServer, EpisodeWriter | None]:
+    """The server (not started) and the dataset writer (None without --record: LeRobot is then not
+    imported)."""
     size = (args.resolution, args.resolution)
     writer, seed = None, args.seed
     if args.record:
