@@ -199,6 +199,32 @@ def test_the_page_loads_and_connects_in_headless_chromium(server, tmp_path):
     assert (panel > 200).mean() > 0.005
 
 
+@pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed (Debian: apt-get install chromium; "
+                    ".ci/run installs it)")
+def test_webxr_poses_become_operator_frame_poses(tmp_path):
+    """The WebXR source's conversion, run in Chromium: WebXR's frame (x right, y up, -z forward) to the
+    operator frame (x forward, y left, z up), p' = A p and R' = A R A^T."""
+    from astribot_gym.teleop.server import WEB
+
+    rng = np.random.default_rng(0)
+    poses = [(rng.normal(size=3), pin.Quaternion(pin.exp3(rng.normal(size=3)))) for _ in range(5)]
+    calls = ",".join(f"toOperator({{x: {p[0]}, y: {p[1]}, z: {p[2]}}}, {{w: {q.w}, x: {q.x}, y: {q.y}, z: {q.z}}})"
+                     for p, q in poses)
+    page = tmp_path / "convert.html"
+    page.write_text(f"""<!doctype html><body><script src="{(WEB / 'input_webxr.js').as_uri()}"></script><script>
+      const toOperator = window.teleopSources.webxr.toOperator;
+      document.body.textContent = JSON.stringify([{calls}]);</script></body>""")
+    dom = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files",
+                          "--dump-dom", page.as_uri()], check=True, capture_output=True, text=True, timeout=120).stdout
+    converted = json.loads(dom[dom.index("<body>") + 6: dom.index("</body>")])
+    A = np.array([[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    for (p, q), out in zip(poses, converted):
+        np.testing.assert_allclose(out["position"], A @ p, atol=1e-12)
+        w, x, y, z = out["quaternion"]
+        np.testing.assert_allclose(pin.Quaternion(w, x, y, z).toRotationMatrix(), A @ q.toRotationMatrix() @ A.T,
+                                   atol=1e-12)
+
+
 def test_scripted_teleop_recording_loads_and_replays(tmp_path):
     """`astribot-teleop --record`'s pieces on a scripted input stream: Record, 0.6 s of the right hand
     moving forward, Save; the dataset loads, `astribot-replay` runs it, and its recorded actions replayed

@@ -21,6 +21,9 @@ window.teleopSources = window.teleopSources || {};
     help: "Enter VR; hold a controller's grip to follow with that hand, trigger closes the gripper; left stick " +
           "drives, right stick turns and raises/lowers the body; A record, B save, X discard, Y view",
     read() { return latest; },
+    // a grip pose of WebXR's frame in the operator frame (exposed for the conversion's test)
+    toOperator: (position, orientation) => ({ position: toOperatorPosition(position),
+                                              quaternion: toOperatorQuaternion(orientation) }),
     async enter(send) {
       if (!navigator.xr) { alert("WebXR is not available in this browser"); return; }
       const session = await navigator.xr.requestSession("immersive-vr", { requiredFeatures: ["local-floor"] });
