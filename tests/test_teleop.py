@@ -182,8 +182,8 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 @pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed (Debian: apt-get install chromium; "
                     ".ci/run installs it)")
 def test_the_page_loads_and_connects_in_headless_chromium(server, tmp_path):
-    """The client page, with its scripted input source, connects, streams input (the right hand
-    follows), and shows the streamed view: the screenshot's view area holds the rendered scene (the
+    """The client page, with its scripted input source, connects, streams input that the control
+    loop uses, and shows the streamed view: the screenshot's view area holds the rendered scene (the
     floor's grey, not the black of an empty image element) and the status panel is filled in."""
     import av
 
@@ -191,7 +191,9 @@ def test_the_page_loads_and_connects_in_headless_chromium(server, tmp_path):
     subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--window-size=1000,700",
                     f"--screenshot={shot}", "--timeout=5000", f"http://127.0.0.1:{server.port}/?source=script"],
                    check=True, capture_output=True, timeout=120)
-    assert server.messages > 5 and server.session.mapping.engaged("right")
+    # its input reached the control loop (checked afterwards: by now the page is closed and its input
+    # stale, so the hands are released again)
+    assert server.messages > 5 and len(server.timings) > 5
     image = next(av.open(str(shot)).decode(video=0)).to_ndarray(format="rgb24").astype(float)
     view = image[60:480, 40:620]  # inside the 640x480 view at the page's top left
     assert view.mean() > 60 and view.std() > 3, (view.mean(), view.std())
