@@ -13,11 +13,13 @@ import torch
 from conftest import TINY_REPO, require
 
 require("lerobot_policy_duocore")
+from lerobot.configs import FeatureType, PolicyFeature  # noqa: E402
 from lerobot.datasets.lerobot_dataset import LeRobotDataset, LeRobotDatasetMetadata  # noqa: E402
 from lerobot.policies.factory import make_policy  # noqa: E402
 from lerobot.utils.constants import OBS_ENV_STATE, OBS_STATE  # noqa: E402
 
 import astribot_gym  # noqa: E402, F401
+from astribot_gym import conventions as cv  # noqa: E402
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig  # noqa: E402
 from lerobot_policy_duocore.sim import pipeline  # noqa: E402
 from test_policy import BIN, first_batch, run_cli  # noqa: E402
@@ -32,6 +34,37 @@ def test_demonstrations_record_the_object_state(tiny_dataset):
     obs, _ = env.reset(seed=int(frame["episode_seed"]))
     np.testing.assert_allclose(frame[OBS_ENV_STATE].numpy(), obs["environment_state"], atol=1e-6)
     env.close()
+
+
+def test_the_state_preset_does_not_see_the_base_velocity(tiny_dataset):
+    """A policy copies the measured base velocity into its base command (a base at rest stays at rest):
+    the state preset's chunks must not depend on it, and do on every other state entry it keeps."""
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
+    torch.manual_seed(0)
+    policy = make_policy(DuoCoreConfig(preset="state", device="cpu"), ds_meta=meta).eval()
+    assert policy.config.state_exclude == list(cv.BASE_VELOCITY_NAMES)
+    assert policy.model.encoder.vector_in[0].in_features == len(cv.STATE_NAMES) - 3
+    batch = {OBS_STATE: torch.rand(2, len(cv.STATE_NAMES)), OBS_ENV_STATE: torch.rand(2, meta.shapes[OBS_ENV_STATE][0])}
+
+    def chunk(**changes: float) -> torch.Tensor:
+        changed = {k: v.clone() for k, v in batch.items()}
+        for name, value in changes.items():
+            changed[OBS_STATE][:, cv.STATE_NAMES.index(name)] = value
+        torch.manual_seed(1)
+        with torch.no_grad():
+            return policy.predict_action_chunk(changed)
+
+    torch.testing.assert_close(chunk(), chunk(base_vx=5.0, base_vy=-5.0, base_wz=5.0), rtol=0, atol=0)
+    assert not torch.allclose(chunk(), chunk(torso_1=5.0))
+    # the other presets see the whole state, as the paper's policy does ("including base motion")
+    assert DuoCoreConfig(preset="cpu", device="cpu").state_indices is None
+    with pytest.raises(ValueError, match="not Astribot state entries"):
+        make_policy(DuoCoreConfig(preset="state", state_exclude=["base_speed"], device="cpu"), ds_meta=meta)
+    other_robot = DuoCoreConfig(preset="state", device="cpu", use_environment_state=False,
+                                input_features={OBS_STATE: PolicyFeature(FeatureType.STATE, (6,))},
+                                output_features={"action.ee_abs": PolicyFeature(FeatureType.ACTION, (29,))})
+    with pytest.raises(ValueError, match="needs the Astribot state"):
+        other_robot.validate_features()
 
 
 def test_the_state_preset_sees_no_camera_and_two_tokens(tiny_dataset):

@@ -10,7 +10,7 @@ from lerobot.optim.optimizers import AdamWConfig
 from lerobot.optim.schedulers import DiffuserSchedulerConfig
 from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_IMAGES
 
-from astribot_gym.conventions import ACTION_REPRESENTATIONS, CONTROL_HZ
+from astribot_gym.conventions import ACTION_REPRESENTATIONS, BASE_VELOCITY_NAMES, CONTROL_HZ, STATE_NAMES
 from astribot_gym.recording.schema import ACTION_COLUMNS
 from lerobot_policy_duocore.rtg.config import RTGConfig
 
@@ -27,13 +27,18 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: LeRobot dataset); "state", which needs our recorded object state anyway, learns absolute end-effector
 #: targets (`ee_abs`): measured on ThrowToy (74 demos, 1500 steps, a demo's own seed), the ego deltas' small
 #: errors, which the controller integrates into the hand target, brought the hand down 13-17 cm beside the
-#: toy, absolute targets 1-3 cm. Its learning rate and warm-up are those of its measured runs (README: 6000
+#: toy, absolute targets 1-3 cm. "state" does not see the measured base velocity (`state_exclude`): with it,
+#: the policy copied it into its base command (the demos' command is the velocity a step later), so a base
+#: at rest stayed at rest: measured on StoreCatFood (run `state_v6`, demo 0's frame 23 cm before the drive's
+#: goal), the predicted base speed was 0.36 m/s with the recorded 0.38 m/s in the state and 0.02 m/s with 0,
+#: where the demo drove at 0.35 m/s. Its learning rate and warm-up are those of its measured runs (README: 6000
 #: steps, ~25 min).
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
         "action_representation": "ee_delta_ego",
         "cameras": None,
         "use_environment_state": False,
+        "state_exclude": [],
         "image_size": None,
         "dim_model": 384,
         "n_heads": 6,
@@ -48,6 +53,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "action_representation": "ee_delta_ego",
         "cameras": None,
         "use_environment_state": False,
+        "state_exclude": [],
         "image_size": 112,
         "dim_model": 128,
         "n_heads": 4,
@@ -62,6 +68,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "action_representation": "ee_abs",
         "cameras": [],
         "use_environment_state": True,
+        "state_exclude": list(BASE_VELOCITY_NAMES),
         "image_size": None,
         "dim_model": 128,
         "n_heads": 4,
@@ -107,6 +114,9 @@ class DuoCoreConfig(PreTrainedConfig):
         cameras: the dataset cameras the policy sees (names after `observation.images.`); None: all of
             them, empty: none.
         use_environment_state: condition on `observation.environment_state` if the dataset has it.
+        state_exclude: entries of `observation.state` the policy does not see, by name
+            (`astribot_gym.conventions.STATE_NAMES`; the state must be the Astribot one); e.g. the base
+            velocity, which a policy otherwise copies into its base command.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -137,6 +147,7 @@ class DuoCoreConfig(PreTrainedConfig):
     action_representation: str | None = None
     cameras: list[str] | None = None
     use_environment_state: bool | None = None
+    state_exclude: list[str] | None = None
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -229,6 +240,13 @@ class DuoCoreConfig(PreTrainedConfig):
         return -(-height // BACKBONE_STRIDE) * -(-width // BACKBONE_STRIDE)
 
     @property
+    def state_indices(self) -> list[int] | None:
+        """The `observation.state` entries the policy sees (None: all of them)."""
+        if not self.state_exclude:
+            return None
+        return [i for i, name in enumerate(STATE_NAMES) if name not in self.state_exclude]
+
+    @property
     def n_condition_tokens(self) -> int:
         """Camera tokens of every view, plus one for the state and one for the object state if used
         (148 for three 224x224 views and the state)."""
@@ -250,6 +268,18 @@ class DuoCoreConfig(PreTrainedConfig):
         elif self.env_state_feature is None:
             raise ValueError(f"use_environment_state needs the dataset's '{OBS_ENV_STATE}' (recorded by "
                              "astribot-collect)")
+        if self.state_exclude:
+            unknown = sorted(set(self.state_exclude) - set(STATE_NAMES))
+            if unknown:
+                raise ValueError(f"state_exclude names {unknown}, which are not Astribot state entries "
+                                 f"(astribot_gym.conventions.STATE_NAMES)")
+            state = self.robot_state_feature
+            if state is not None and state.shape != (len(STATE_NAMES),):
+                raise ValueError(f"state_exclude needs the Astribot state ({len(STATE_NAMES)} values), the dataset's "
+                                 f"'observation.state' has shape {state.shape}")
+            if len(set(self.state_exclude)) == len(STATE_NAMES):
+                raise ValueError("state_exclude leaves no state entry; to drop the state, exclude nothing and "
+                                 "train on a dataset without it")
         if not (self.image_features or self.robot_state_feature or self.env_state_feature):
             raise ValueError("DuoCore-WB needs at least one input: a camera, the state or the object state")
         shapes = {ft.shape for ft in self.image_features.values()}

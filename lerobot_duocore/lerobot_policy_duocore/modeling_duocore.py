@@ -33,7 +33,7 @@ class ConditionEncoder(nn.Module):
 
     tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s] + [W_e e + m_e], where
     P_c is camera c's learnable (cells x dim) positional table, m_s and m_e the state's and the object
-    state's modality embeddings; then a pre-norm transformer encoder and a final LayerNorm.
+    state's modality embeddings, s the state without its `state_exclude` entries; then a pre-norm transformer encoder and a final LayerNorm.
     """
 
     def __init__(self, config: DuoCoreConfig):
@@ -46,10 +46,13 @@ class ConditionEncoder(nn.Module):
             cells = config.tokens_per_camera(image_shape)
             self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
         # one token per vector input (batch key), each with its linear layer and modality embedding
-        self.vectors = [key for key, feature in ((OBS_STATE, config.robot_state_feature),
-                                                 (OBS_ENV_STATE, config.env_state_feature)) if feature is not None]
         features = {OBS_STATE: config.robot_state_feature, OBS_ENV_STATE: config.env_state_feature}
-        self.vector_in = nn.ModuleList(nn.Linear(features[key].shape[0], dim) for key in self.vectors)
+        self.vectors = [key for key, feature in features.items() if feature is not None]
+        sizes = {key: features[key].shape[0] for key in self.vectors}
+        self.state_indices = config.state_indices if OBS_STATE in sizes else None
+        if self.state_indices is not None:
+            sizes[OBS_STATE] = len(self.state_indices)
+        self.vector_in = nn.ModuleList(nn.Linear(sizes[key], dim) for key in self.vectors)
         self.vector_embedding = nn.Parameter(torch.randn(len(self.vectors), dim) * 0.02)
         layer = nn.TransformerEncoderLayer(
             dim,
@@ -73,7 +76,10 @@ class ConditionEncoder(nn.Module):
             image_tokens = self.tokenizer(images).unflatten(0, (len(self.cameras), batch_size))
             tokens.append((image_tokens + self.camera_embedding[:, None]).transpose(0, 1).flatten(1, 2))
         for i, (key, linear) in enumerate(zip(self.vectors, self.vector_in, strict=True)):
-            tokens.append((linear(batch[key]) + self.vector_embedding[i])[:, None])
+            vector = batch[key]
+            if key == OBS_STATE and self.state_indices is not None:
+                vector = vector[:, self.state_indices]
+            tokens.append((linear(vector) + self.vector_embedding[i])[:, None])
         return torch.cat(tokens, dim=1)
 
     def forward(self, batch: dict[str, Tensor]) -> Tensor:
