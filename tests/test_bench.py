@@ -164,3 +164,17 @@ def test_ray_gives_the_same_table_as_local_processes(tmp_path):
     assert remote["backend"]["backend"] == "ray" and remote["backend"]["cpus"] == 2
     assert comparable(remote) == comparable(local)
     assert [t["overall"] for t in remote["tasks"]] == [t["overall"] for t in local["tasks"]]
+
+
+def test_the_demo_count_is_what_the_checkpoint_trained_on(tmp_path):
+    """The table's #demos: the checkpoint's `dataset.episodes` when it trained on a subset, else its dataset's."""
+    root = tmp_path / "dataset"
+    (root / "meta").mkdir(parents=True)
+    (root / "meta" / "info.json").write_text(json.dumps({"total_episodes": 100}))
+    checkpoint = tmp_path / "pretrained_model"
+    checkpoint.mkdir()
+    for episodes, demos in ((None, 100), (list(range(50)), 50)):
+        config = {"dataset": {"root": str(root), "episodes": episodes}}
+        (checkpoint / "train_config.json").write_text(json.dumps(config))
+        assert cli.checkpoint_demos(checkpoint) == demos
+    assert cli.checkpoint_demos(tmp_path / "nowhere") is None

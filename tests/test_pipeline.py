@@ -102,6 +102,12 @@ def test_the_pipeline_collects_trains_evaluates_and_resumes(tmp_path, capsys):
     again = pipeline.run(pipeline.parse_args([*args[:7], "6", *args[8:]]))  # two more steps
     out = capsys.readouterr().out
     assert "2 demonstrations, reused" in out and "resuming" in out and again["training"]["steps"] == 6
+    # a dataset with more demonstrations than asked for is trained on the first ones
+    state_root = tmp_path / "ThrowToy" / "dataset_64px_state"
+    fewer = pipeline.train_command(pipeline.parse_args([*args[:5], "1", *args[6:]]), state_root, "r", tmp_path / "x")
+    assert "--dataset.episodes=[0]" in fewer
+    assert not any(a.startswith("--dataset.episodes") for a in pipeline.train_command(
+        pipeline.parse_args(args), state_root, "r", tmp_path / "x"))
 
     # lerobot-eval passes the object state to the policy (a state-only checkpoint needs nothing else)
     evaluation = tmp_path / "eval"

@@ -87,9 +87,12 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
 
 def checkpoint_demos(path: Path) -> int | None:
-    """The number of episodes in the dataset the checkpoint was trained on, if that dataset is here."""
+    """The number of episodes the checkpoint was trained on: its `dataset.episodes`, else all of its
+    dataset's, if that dataset is here."""
     try:
         dataset = json.loads((path / "train_config.json").read_text())["dataset"]
+        if dataset.get("episodes"):
+            return len(dataset["episodes"])
         root = Path(dataset["root"]) if dataset.get("root") else None
         info = json.loads((root / "meta" / "info.json").read_text()) if root else None
         return int(info["total_episodes"]) if info else None

@@ -5,8 +5,9 @@
 Stages, each resumable (a rerun continues where the last one stopped):
 1. **collect** the paper's number of demonstrations (or `--episodes`) with `astribot-collect` into
    OUT/<task>/dataset_<res>px, reusing a dataset that already has them (and adding to one that has
-   fewer). The `state` preset then derives a copy without the videos (LeRobot's
-   `dataset_tools.remove_feature`), so training does not decode images it never uses.
+   fewer; one that has more is trained on its first `--episodes`). The `state` preset then derives a
+   copy without the videos (LeRobot's `dataset_tools.remove_feature`), so training does not decode
+   images it never uses.
 2. **train** with the real `lerobot-train` CLI (offline, its progress shown), `--steps` steps, or
    until `--time-budget` minutes have passed (then the last checkpoint counts); a rerun resumes
    from the last checkpoint (`--resume=true`).
@@ -129,9 +130,12 @@ def state_only_dataset(source: Path, target: Path, repo_id: str) -> Path:
 
 
 def train_command(args: argparse.Namespace, dataset: Path, repo_id: str, out: Path) -> list[str]:
-    """The `lerobot-train` arguments of a fresh run."""
+    """The `lerobot-train` arguments of a fresh run: on the first `args.episodes` demonstrations of
+    `dataset` (all of them when it has no more)."""
+    subset = [f"--dataset.episodes=[{','.join(map(str, range(args.episodes)))}]"] \
+        if _episodes(dataset) > args.episodes else []
     return ["--policy.type=duocore", f"--policy.preset={args.preset}", f"--dataset.repo_id={repo_id}",
-            f"--dataset.root={dataset}", f"--output_dir={out}", f"--steps={args.steps}",
+            f"--dataset.root={dataset}", *subset, f"--output_dir={out}", f"--steps={args.steps}",
             f"--batch_size={args.batch_size}", f"--save_freq={args.save_freq}", "--log_freq=50",
             f"--policy.device={args.device}", "--policy.push_to_hub=false", "--wandb.enable=false",
             "--num_workers=1", *args.train_arg]
@@ -242,6 +246,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     results = bench.run(bench.parse_args(bench_args))
     plot_loss(training["loss_curve"], run_dir / "loss.png")
     report = {"task": args.task, "preset": args.preset, "dataset": dataset, "training_dataset": str(train_data),
+              "training_episodes": min(args.episodes, dataset["episodes"]),
               "training": {k: v for k, v in training.items() if k != "loss_curve"},
               "final_loss": training["loss_curve"][-1][1] if training["loss_curve"] else None,
               "results": results["tasks"][0], "bench": str(run_dir / "bench")}
@@ -255,8 +260,8 @@ def _markdown(report: dict[str, Any], table: str) -> str:
     t, d = report["training"], report["dataset"]
     overall = report["results"]["overall"]
     return (f"# {report['task']}, preset {report['preset']}\n\n"
-            f"- dataset: {d['root']} ({d['episodes']} demonstrations, {d['frames']} frames); trained on "
-            f"{report['training_dataset']}\n"
+            f"- dataset: {d['root']} ({d['episodes']} demonstrations, {d['frames']} frames); trained on the first "
+            f"{report['training_episodes']} of them, {report['training_dataset']}\n"
             f"- training: {t['steps']} steps ({t['seconds_this_run']} s in the last run), final loss "
             f"{report['final_loss']}; curve: loss.png\n- checkpoint: {t['checkpoint']}\n"
             f"- success: {overall['k']}/{overall['n']} end to end\n\n"
