@@ -276,7 +276,8 @@ class DuoCoreConfig(PreTrainedConfig):
             state = self.robot_state_feature
             if state is not None and state.shape != (len(STATE_NAMES),):
                 raise ValueError(f"state_exclude needs the Astribot state ({len(STATE_NAMES)} values), the dataset's "
-                                 f"'observation.state' has shape {state.shape}")
+                                 f"'observation.state' has shape {state.shape} (to see all of it: "
+                                 "--policy.state_exclude=[])")
             if len(set(self.state_exclude)) == len(STATE_NAMES):
                 raise ValueError("state_exclude leaves no state entry; to drop the state, exclude nothing and "
                                  "train on a dataset without it")

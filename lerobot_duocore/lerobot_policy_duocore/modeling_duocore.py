@@ -33,7 +33,8 @@ class ConditionEncoder(nn.Module):
 
     tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s] + [W_e e + m_e], where
     P_c is camera c's learnable (cells x dim) positional table, m_s and m_e the state's and the object
-    state's modality embeddings, s the state without its `state_exclude` entries; then a pre-norm transformer encoder and a final LayerNorm.
+    state's modality embeddings, s the state without its `state_exclude` entries; then a pre-norm
+    transformer encoder and a final LayerNorm.
     """
 
     def __init__(self, config: DuoCoreConfig):
