@@ -50,9 +50,11 @@ class ConditionEncoder(nn.Module):
         features = {OBS_STATE: config.robot_state_feature, OBS_ENV_STATE: config.env_state_feature}
         self.vectors = [key for key, feature in features.items() if feature is not None]
         sizes = {key: features[key].shape[0] for key in self.vectors}
-        self.state_indices = config.state_indices if OBS_STATE in sizes else None
-        if self.state_indices is not None:
-            sizes[OBS_STATE] = len(self.state_indices)
+        kept = config.state_indices if OBS_STATE in sizes else None
+        # derived from the config: moves with the module, not saved with it (None: the whole state)
+        self.register_buffer("state_indices", None if kept is None else torch.tensor(kept), persistent=False)
+        if kept is not None:
+            sizes[OBS_STATE] = len(kept)
         self.vector_in = nn.ModuleList(nn.Linear(sizes[key], dim) for key in self.vectors)
         self.vector_embedding = nn.Parameter(torch.randn(len(self.vectors), dim) * 0.02)
         layer = nn.TransformerEncoderLayer(
@@ -79,7 +81,7 @@ class ConditionEncoder(nn.Module):
         for i, (key, linear) in enumerate(zip(self.vectors, self.vector_in, strict=True)):
             vector = batch[key]
             if key == OBS_STATE and self.state_indices is not None:
-                vector = vector[:, self.state_indices]
+                vector = vector.index_select(1, self.state_indices)
             tokens.append((linear(vector) + self.vector_embedding[i])[:, None])
         return torch.cat(tokens, dim=1)
 
