@@ -15,12 +15,13 @@ from conftest import TINY_REPO, require
 require("lerobot_policy_duocore")
 from lerobot.configs import FeatureType, PolicyFeature  # noqa: E402
 from lerobot.datasets.lerobot_dataset import LeRobotDataset, LeRobotDatasetMetadata  # noqa: E402
-from lerobot.policies.factory import make_policy  # noqa: E402
+from lerobot.policies.factory import make_policy, make_pre_post_processors  # noqa: E402
 from lerobot.utils.constants import OBS_ENV_STATE, OBS_STATE  # noqa: E402
 
 import astribot_gym  # noqa: E402, F401
 from astribot_gym import conventions as cv  # noqa: E402
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig  # noqa: E402
+from lerobot_policy_duocore.modeling_duocore import DuoCorePolicy  # noqa: E402
 from lerobot_policy_duocore.sim import pipeline  # noqa: E402
 from test_policy import BIN, first_batch, run_cli  # noqa: E402
 
@@ -85,6 +86,55 @@ def test_the_state_preset_sees_no_camera_and_two_tokens(tiny_dataset):
                                        delta_timestamps=resolve_delta_timestamps(config, meta)))
     loss, _ = policy.forward({k: v for k, v in batch.items() if isinstance(v, torch.Tensor)})
     assert torch.isfinite(loss)
+
+
+def test_the_state_preset_learns_hand_targets_relative_to_the_observed_hands(tiny_dataset, tmp_path):
+    """`relative_ee`: the denoiser's hand targets are offsets from the observed hands, each chunk step
+    scaled by its own range over the dataset (centimetres at the first steps); the policy still outputs
+    absolute targets, which move with the observed hands, and the ranges reload with the checkpoint."""
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
+    torch.manual_seed(0)
+    policy = make_policy(DuoCoreConfig(preset="state", device="cpu"), ds_meta=meta).eval()
+    relative = policy.relative
+    span = relative.relative_max - relative.relative_min  # (32, 18), metres for positions
+    absolute_span = torch.as_tensor(meta.stats["action.ee_abs"]["max"] - meta.stats["action.ee_abs"]["min"])
+    hand_positions = [0, 1, 2, 9, 10, 11]
+    first, absolute = span[0, hand_positions].mean(), absolute_span[relative.action_entries][hand_positions].mean()
+    assert first < absolute / 3 and first < span[-1, hand_positions].mean()
+    pre, _ = make_pre_post_processors(policy.config, dataset_stats=meta.stats)
+    dataset = LeRobotDataset(TINY_REPO, root=tiny_dataset)
+    frames = torch.arange(0, len(dataset), 7)
+    state = pre({OBS_STATE: torch.stack([dataset[int(i)][OBS_STATE] for i in frames])})[OBS_STATE]
+    target, _ = policy.targets(frames)
+    encoded = relative.to_relative(target, state)
+    assert encoded.abs().max() <= 1 + 1e-5  # the ranges cover every chunk of the dataset
+    torch.testing.assert_close(relative.to_absolute(encoded, state), target, atol=1e-5, rtol=0)
+    entries = relative.action_entries
+    torch.testing.assert_close(encoded[..., [i for i in range(29) if i not in entries]],
+                               target[..., [i for i in range(29) if i not in entries]], rtol=0, atol=0)
+    # a chunk's hand targets follow the observed hands: 3 cm further forward, 3 cm further forward
+    moved = state.clone()
+    x_left = cv.STATE_NAMES.index("ee_left_x")
+    scale = 2 / (meta.stats[OBS_STATE]["max"][x_left] - meta.stats[OBS_STATE]["min"][x_left])
+    moved[:, x_left] += 0.03 * scale
+    shift = relative._scale(relative.to_absolute(encoded, moved)[..., entries], "action", inverse=True) - \
+        relative._scale(target[..., entries], "action", inverse=True)
+    torch.testing.assert_close(shift[..., 0], torch.full_like(shift[..., 0], 0.03), atol=1e-5, rtol=0)
+    assert shift[..., 1:].abs().max() < 1e-5
+    # reloaded from its checkpoint (no dataset): the same ranges and chunks
+    policy.save_pretrained(tmp_path)
+    reloaded = DuoCorePolicy.from_pretrained(tmp_path).eval()
+    torch.testing.assert_close(reloaded.relative.state_dict(), relative.state_dict(), rtol=0, atol=0)
+    batch = {OBS_STATE: state[:2], OBS_ENV_STATE: torch.zeros(2, meta.shapes[OBS_ENV_STATE][0])}
+    noise = torch.randn(2, 32, 29, generator=torch.Generator().manual_seed(1))
+    torch.testing.assert_close(reloaded.predict_action_chunk(batch, noise), policy.predict_action_chunk(batch, noise),
+                               rtol=0, atol=0)
+    with pytest.raises(ValueError, match="relative_ee needs action_representation 'ee_abs'"):
+        make_policy(DuoCoreConfig(preset="state", action_representation="joint", device="cpu"), ds_meta=meta)
+    untrained = DuoCorePolicy(DuoCoreConfig(preset="state", device="cpu", input_features=policy.config.input_features,
+                                            output_features=policy.config.output_features)).eval()
+    with pytest.raises(RuntimeError, match="relative_ee needs the dataset's stats"):
+        untrained.predict_action_chunk(batch)
 
 
 def test_the_pipeline_collects_trains_evaluates_and_resumes(tmp_path, capsys):

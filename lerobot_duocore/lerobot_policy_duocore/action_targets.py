@@ -51,6 +51,13 @@ def read_columns(root: Path, columns: list[str]) -> dict[str, np.ndarray]:
     }
 
 
+def episode_last_frames(episode_index: np.ndarray) -> np.ndarray:
+    """For every frame (ordered by global index; an episode's frames are contiguous), its episode's last frame."""
+    starts = np.flatnonzero(np.r_[True, episode_index[1:] != episode_index[:-1]])
+    ends = np.r_[starts[1:], len(episode_index)] - 1
+    return np.repeat(ends, np.diff(np.r_[starts, len(episode_index)]))
+
+
 class ActionTargets(nn.Module):
     """Normalized chunks of one action column, looked up by global frame index.
 
@@ -76,11 +83,7 @@ class ActionTargets(nn.Module):
             stats={ACTION: stats},
         )
         normalized = normalizer(create_transition(action=values))[TransitionKey.ACTION]
-        episode = data["episode_index"]
-        # The last frame of each frame's episode (frames of an episode are contiguous).
-        starts = np.flatnonzero(np.r_[True, episode[1:] != episode[:-1]])
-        ends = np.r_[starts[1:], len(episode)] - 1
-        last = np.repeat(ends, np.diff(np.r_[starts, len(episode)]))
+        last = episode_last_frames(data["episode_index"])
         self.column = column
         self.chunk_size = chunk_size
         # Not saved with the policy: training data, rebuilt from the dataset.

@@ -31,7 +31,10 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: the policy copied it into its base command (the demos' command is the velocity a step later), so a base
 #: at rest stayed at rest: measured on StoreCatFood (run `state_v6`, demo 0's frame 23 cm before the drive's
 #: goal), the predicted base speed was 0.36 m/s with the recorded 0.38 m/s in the state and 0.02 m/s with 0,
-#: where the demo drove at 0.35 m/s. Its learning rate and warm-up are those of its measured runs (README: 6000
+#: where the demo drove at 0.35 m/s. "state" learns the hand targets relative to the observed hands
+#: (`relative_ee`): on its own training frames (StoreCatFood, 50 demos, 6000 steps) the first predicted
+#: hand target missed the recorded one by 1.1 cm (median; 2.3 cm at the 90th percentile) with absolute
+#: targets (run `state_v8`) and by 0.14 cm (0.42 cm) relative (`state_v9`). Its learning rate and warm-up are those of its measured runs (README: 6000
 #: steps, ~25 min).
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
@@ -39,6 +42,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "cameras": None,
         "use_environment_state": False,
         "state_exclude": [],
+        "relative_ee": False,
         "image_size": None,
         "dim_model": 384,
         "n_heads": 6,
@@ -54,6 +58,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "cameras": None,
         "use_environment_state": False,
         "state_exclude": [],
+        "relative_ee": False,
         "image_size": 112,
         "dim_model": 128,
         "n_heads": 4,
@@ -69,6 +74,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "cameras": [],
         "use_environment_state": True,
         "state_exclude": list(BASE_VELOCITY_NAMES),
+        "relative_ee": True,
         "image_size": None,
         "dim_model": 128,
         "n_heads": 4,
@@ -117,6 +123,9 @@ class DuoCoreConfig(PreTrainedConfig):
         state_exclude: entries of `observation.state` the policy does not see, by name
             (`astribot_gym.conventions.STATE_NAMES`; the state must be the Astribot one); e.g. the base
             velocity, which a policy otherwise copies into its base command.
+        relative_ee: learn each chunk's hand targets relative to the hands' observed poses, each chunk
+            step min-max normalized over the dataset (`relative_chunks`); `ee_abs` and the Astribot
+            state only. The chunk the policy outputs is absolute, as without it.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -148,6 +157,7 @@ class DuoCoreConfig(PreTrainedConfig):
     cameras: list[str] | None = None
     use_environment_state: bool | None = None
     state_exclude: list[str] | None = None
+    relative_ee: bool | None = None
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -281,6 +291,15 @@ class DuoCoreConfig(PreTrainedConfig):
             if len(set(self.state_exclude)) == len(STATE_NAMES):
                 raise ValueError("state_exclude leaves no state entry; to drop the state, exclude nothing and "
                                  "train on a dataset without it")
+        if self.relative_ee:
+            if self.action_representation != "ee_abs":
+                raise ValueError(f"relative_ee needs action_representation 'ee_abs' (absolute hand targets), "
+                                 f"not {self.action_representation!r}")
+            state = self.robot_state_feature
+            if state is None or state.shape != (len(STATE_NAMES),):
+                raise ValueError("relative_ee needs the Astribot 'observation.state' "
+                                 f"({len(STATE_NAMES)} values: it holds the observed hand poses), the dataset has "
+                                 f"{None if state is None else state.shape}")
         if not (self.image_features or self.robot_state_feature or self.env_state_feature):
             raise ValueError("DuoCore-WB needs at least one input: a camera, the state or the object state")
         shapes = {ft.shape for ft in self.image_features.values()}

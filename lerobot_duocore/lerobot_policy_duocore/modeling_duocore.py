@@ -23,6 +23,7 @@ from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
+from lerobot_policy_duocore.relative_chunks import RelativeEEChunks, relative_range
 
 #: Action statistics the policy keeps for RTG (which blends in physical units).
 _STAT_KEYS = ("min", "max", "mean", "std")
@@ -194,6 +195,18 @@ class DuoCorePolicy(PreTrainedPolicy):
                 config.normalization_mapping["ACTION"],
                 config.chunk_size,
             )
+        self.relative: RelativeEEChunks | None = None
+        if config.relative_ee:
+            stats = dataset_stats or {}
+            self.relative = RelativeEEChunks(
+                config.chunk_size,
+                config.normalization_mapping["ACTION"],
+                config.normalization_mapping["STATE"],
+                stats.get(config.action_column),
+                stats.get(OBS_STATE),
+                None if dataset_meta is None else relative_range(dataset_meta.root, config.action_column,
+                                                                  config.chunk_size),
+            )
         self.reset()
 
     def get_optim_params(self) -> dict:
@@ -208,7 +221,8 @@ class DuoCorePolicy(PreTrainedPolicy):
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
         """(B, chunk_size, A) normalized actions for the current observation (call in eval mode)."""
-        return self.model.sample(batch, noise)
+        chunk = self.model.sample(batch, noise)
+        return chunk if self.relative is None else self.relative.to_absolute(chunk, batch[OBS_STATE])
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
@@ -270,5 +284,7 @@ class DuoCorePolicy(PreTrainedPolicy):
                 f"training on {self.config.action_column!r} needs the dataset: build the policy with "
                 "dataset_meta (lerobot-train does)"
             )
+        if self.relative is not None:
+            target = self.relative.to_relative(target, batch[OBS_STATE])
         loss = self.model.loss(batch, target, is_pad if self.config.do_mask_loss_for_padding else None)
         return loss, {"loss": loss.item()}
