@@ -128,11 +128,13 @@ class StoreCatFoodExpert(Expert):
     to the chest (`carry`), drive to the cabinet,
     lower the pouch inside, let go, back out, and sweep the door shut with the left hand.
 
-    Diversity: the pinch point along the seams is shifted by up to 1 cm (times the noise level)."""
+    Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
+    (`approach_bag`), and the pinch point along the seams, by up to 1 cm."""
 
     grasp_shift = 0.0
 
     PITCH = 0.6  # gripper approach below horizontal (rad)
+    STANDOFF_JITTER = np.array([0.04, 0.03])  # where the base stops for the grasp: +- x, y (m)
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
@@ -166,8 +168,13 @@ class StoreCatFoodExpert(Expert):
         yield from self.close_door(s)
 
     def approach_bag(self, s: Skills) -> Iterator[np.ndarray]:
-        """Base to where the pouch is 0.58 m ahead, centred (the grasp then stays within comfortable reach)."""
-        yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - [0.58, 0.0], max_speed=0.3, steps=100,
+        """Base to where the pouch is 0.58 m ahead, centred (the grasp then stays within comfortable reach),
+        give or take STANDOFF_JITTER: demonstrations that always stop at the same spot teach a policy to reach
+        where the pouch usually is, not where it is. A `state` policy trained on such demos (run `state_v9`)
+        whose base stopped 4.4 cm short of that spot reached 6 cm past the seams, came down on them with
+        400 N and pressed the bent-over robot off its wheels."""
+        standoff = np.array([0.58, 0.0]) + s.jitter(self.STANDOFF_JITTER)
+        yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - standoff, max_speed=0.3, steps=100,
                               settle=0.3)
 
     def carry(self, s: Skills) -> Iterator[np.ndarray]:
