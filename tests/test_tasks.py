@@ -248,6 +248,26 @@ def test_inside_region_distinguishes_inside_partly_inside_and_outside(cat_food):
     assert not inside(env.ctx)
 
 
+def test_cat_food_expert_stops_the_base_at_varied_spots_for_the_grasp():
+    """Demonstrations that always stop at one spot teach a policy to reach where the pouch usually is: the
+    expert's base stops within its documented jitter of 0.58 m behind the pouch, at spots that differ."""
+    from astribot_gym.tasks.store_cat_food import BAG, StoreCatFoodExpert
+
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
+    offsets = []
+    for seed in range(4):
+        env.reset(seed=seed)
+        expert = StoreCatFoodExpert()
+        expert.reset(env, seed=seed)
+        for action in expert.approach_bag(expert.skills):
+            env.step(action)
+        offsets.append(env.unwrapped.ctx.pose_in_base(BAG)[0][:2])
+    env.close()
+    offsets = np.array(offsets) - [0.58, 0.0]
+    assert np.all(np.abs(offsets) <= StoreCatFoodExpert.STANDOFF_JITTER + 0.012)  # the approach stops within 1 cm
+    assert np.ptp(offsets[:, 0]) > 0.02 and np.ptp(offsets[:, 1]) > 0.015
+
+
 def test_door_open_and_closed(cat_food):
     env = cat_food
     closed = P.JointBelow("door", 0.1)
