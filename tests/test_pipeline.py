@@ -91,7 +91,8 @@ def test_the_state_preset_sees_no_camera_and_two_tokens(tiny_dataset):
 def test_the_state_preset_learns_hand_targets_relative_to_the_observed_hands(tiny_dataset, tmp_path):
     """`relative_ee`: the denoiser's hand targets are offsets from the observed hands, each chunk step
     scaled by its own range over the dataset (centimetres at the first steps); the policy still outputs
-    absolute targets, which move with the observed hands, and the ranges reload with the checkpoint."""
+    absolute targets, which move with the observed hands, and the ranges reload with the checkpoint.
+    `hand_noise` displaces the observed hand positions, and nothing else, in training."""
     meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
     torch.manual_seed(0)
     policy = make_policy(DuoCoreConfig(preset="state", device="cpu"), ds_meta=meta).eval()
@@ -129,6 +130,20 @@ def test_the_state_preset_learns_hand_targets_relative_to_the_observed_hands(tin
     noise = torch.randn(2, 32, 29, generator=torch.Generator().manual_seed(1))
     torch.testing.assert_close(reloaded.predict_action_chunk(batch, noise), policy.predict_action_chunk(batch, noise),
                                rtol=0, atol=0)
+    # hand_noise: training displaces the observed hand positions only, by the given standard deviation
+    many = state[:1].repeat(4000, 1)
+    torch.manual_seed(2)
+    jittered = relative.jitter_observed(many, 0.02)
+    moved_by = relative._observed(jittered) - relative._observed(many)
+    positions = [0, 1, 2, 9, 10, 11]
+    torch.testing.assert_close(moved_by[:, positions].std(0), torch.full((6,), 0.02), atol=1e-3, rtol=0)
+    assert moved_by[:, [i for i in range(18) if i not in positions]].abs().max() < 1e-5
+    kept = [i for i in range(43) if i not in relative.state_entries[positions].tolist()]
+    torch.testing.assert_close(jittered[:, kept], many[:, kept], rtol=0, atol=0)
+    with pytest.raises(ValueError, match="set relative_ee"):
+        DuoCoreConfig(preset="state", relative_ee=False, hand_noise=0.02)
+    with pytest.raises(ValueError, match="hand_noise must be >= 0"):
+        DuoCoreConfig(preset="state", hand_noise=-0.01)
     with pytest.raises(ValueError, match="relative_ee needs action_representation 'ee_abs'"):
         make_policy(DuoCoreConfig(preset="state", action_representation="joint", device="cpu"), ds_meta=meta)
     untrained = DuoCorePolicy(DuoCoreConfig(preset="state", device="cpu", input_features=policy.config.input_features,

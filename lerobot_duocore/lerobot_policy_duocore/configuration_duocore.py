@@ -126,6 +126,10 @@ class DuoCoreConfig(PreTrainedConfig):
         relative_ee: learn each chunk's hand targets relative to the hands' observed poses, each chunk
             step min-max normalized over the dataset (`relative_chunks`); `ee_abs` and the Astribot
             state only. The chunk the policy outputs is absolute, as without it.
+        hand_noise: with `relative_ee`, the standard deviation (m) of Gaussian noise added to the observed
+            hand positions in training (the relative targets anchored on the displaced hands), so that
+            the policy must find the target from the objects rather than continue the hands' motion;
+            leave the arm joints out (`state_exclude`), from which the hand pose can be recomputed.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -158,6 +162,7 @@ class DuoCoreConfig(PreTrainedConfig):
     use_environment_state: bool | None = None
     state_exclude: list[str] | None = None
     relative_ee: bool | None = None
+    hand_noise: float = 0.0
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -216,6 +221,10 @@ class DuoCoreConfig(PreTrainedConfig):
                 f"unknown action_representation {self.action_representation!r}; "
                 f"expected one of {ACTION_REPRESENTATIONS}"
             )
+        if self.hand_noise < 0:
+            raise ValueError(f"hand_noise must be >= 0 (metres), got {self.hand_noise}")
+        if self.hand_noise and not self.relative_ee:
+            raise ValueError("hand_noise displaces the hands that relative_ee anchors its targets on: set relative_ee")
         if self.n_obs_steps != 1:
             raise ValueError("DuoCore-WB conditions on the current observation only: n_obs_steps must be 1")
         if not 1 <= self.n_action_steps <= self.chunk_size:

@@ -285,6 +285,8 @@ class DuoCorePolicy(PreTrainedPolicy):
                 "dataset_meta (lerobot-train does)"
             )
         if self.relative is not None:
+            if self.training and self.config.hand_noise:
+                batch = {**batch, OBS_STATE: self.relative.jitter_observed(batch[OBS_STATE], self.config.hand_noise)}
             target = self.relative.to_relative(target, batch[OBS_STATE])
         loss = self.model.loss(batch, target, is_pad if self.config.do_mask_loss_for_padding else None)
         return loss, {"loss": loss.item()}

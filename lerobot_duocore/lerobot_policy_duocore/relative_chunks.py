@@ -33,6 +33,8 @@ from lerobot_policy_duocore.action_targets import episode_last_frames, read_colu
 ACTION_EE = np.concatenate([np.arange(29)[EE_ACTION_SLICES[f"ee_{arm}"]] for arm in ARMS])
 STATE_EE = np.concatenate([np.arange(43)[STATE_SLICES[f"ee_{arm}"]] for arm in ARMS])
 _STAT_KEYS = ("min", "max", "mean", "std")
+#: The position entries (x, y, z of each hand) among the 18 hand entries.
+_POSITIONS = [0, 1, 2, 9, 10, 11]
 
 
 def relative_range(root: Path, action_column: str, chunk_size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -106,18 +108,32 @@ class RelativeEEChunks(nn.Module):
         out[..., self.action_entries] = self._scale(absolute, "action", inverse=False)
         return out
 
+    def jitter_observed(self, state: Tensor, std: float) -> Tensor:
+        """The (B, 43) normalized state with the hands' observed positions moved by N(0, std^2) metres per
+        axis (training augmentation, `hand_noise`): anchored on a displaced hand, the relative target
+        a_{t+k} - s~_t can only be met by knowing where the hand should go, not where it is."""
+        entries = self.state_entries[_POSITIONS]
+        positions = self._scale(state[:, entries], "state_positions", inverse=True)
+        out = state.clone()
+        out[:, entries] = self._scale(positions + std * torch.randn_like(positions), "state_positions", inverse=False)
+        return out
+
     def _observed(self, state: Tensor) -> Tensor:
         """(B, 18) observed hand poses in physical units from the (B, 43) normalized state."""
         return self._scale(state[:, self.state_entries], "state", inverse=True)
 
     def _scale(self, values: Tensor, name: str, inverse: bool) -> Tensor:
         """Normalize (or unnormalize) hand entries with `name`'s stats, exactly as LeRobot's processors do."""
-        stats = {key: getattr(self, f"{name}_{key}") for key in _STAT_KEYS}
+        subset = _POSITIONS if name == "state_positions" else slice(None)
+        name = name.removesuffix("_positions")
+        stats = {key: getattr(self, f"{name}_{key}")[subset] for key in _STAT_KEYS}
         mode = self.modes[name]
         needed = {"MIN_MAX": ("min", "max"), "MEAN_STD": ("mean", "std")}.get(str(mode.value), ())
         if any(torch.isnan(stats[k]).any() for k in needed) or torch.isnan(self.relative_min).any():
             raise RuntimeError("relative_ee needs the dataset's stats: build the policy with dataset_stats and "
-                               "dataset_meta (lerobot-train does) or load a checkpoint trained with relative_ee")
+                               "dataset_meta (lerobot-train does) or load a checkpoint trained with relative_ee (one "
+                               "trained before it existed loads with the state preset's relative_ee=true: set "
+                               '"relative_ee": false in its config.json)')
         feature = PolicyFeature(type=FeatureType.ACTION, shape=(values.shape[-1],))
         step_type = UnnormalizerProcessorStep if inverse else NormalizerProcessorStep
         step = step_type(features={ACTION: feature}, norm_map={FeatureType.ACTION: mode},
