@@ -55,3 +55,20 @@ def test_policy_speed_benchmark_writes_json(tmp_path):
     results = json.loads(out.read_text())["policies"]
     assert set(results) == {"duocore (paper size)", "duocore (cpu preset)", "lerobot diffusion"}
     assert all(r["chunk_latency_ms_median"] > 0 and r["train_samples_per_s"] > 0 for r in results.values())
+
+
+def test_policy_sensitivity_benchmark_on_the_shipped_checkpoint(tiny_dataset, tmp_path):
+    """How far the shipped ThrowToy policy's hand targets move when the toy or the observed hand moves;
+    an entry in neither input is refused by name."""
+    out = tmp_path / "sensitivity.json"
+    script = str(ROOT / "benchmarks" / "policy_sensitivity.py")
+    common = ["--policy.path", str(ROOT / "benchmarks" / "checkpoints" / "ThrowToy-state"), "--dataset",
+              str(tiny_dataset), "--time", "1.0", "--output", str(out)]
+    subprocess.run([sys.executable, script, *common, "--entries", "toy_x", "ee_right_x"], check=True,
+                   capture_output=True, timeout=300)
+    (result,) = json.loads(out.read_text()).values()
+    assert [row["entry"] for row in result["rows"]] == ["toy_x", "ee_right_x"]
+    assert all(0 <= v < 100 for row in result["rows"] for arm in ("left", "right") for v in row[arm])
+    bad = subprocess.run([sys.executable, script, *common, "--entries", "toy_height"], capture_output=True,
+                         text=True, timeout=300)
+    assert bad.returncode != 0 and "['toy_height'] are in neither input" in bad.stderr

@@ -88,14 +88,15 @@ def test_the_state_preset_sees_no_camera_and_two_tokens(tiny_dataset):
     assert torch.isfinite(loss)
 
 
-def test_the_state_preset_learns_hand_targets_relative_to_the_observed_hands(tiny_dataset, tmp_path):
+def test_relative_ee_learns_hand_targets_relative_to_the_observed_hands(tiny_dataset, tmp_path):
     """`relative_ee`: the denoiser's hand targets are offsets from the observed hands, each chunk step
     scaled by its own range over the dataset (centimetres at the first steps); the policy still outputs
     absolute targets, which move with the observed hands, and the ranges reload with the checkpoint.
     `hand_noise` displaces the observed hand positions, and nothing else, in training."""
     meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
     torch.manual_seed(0)
-    policy = make_policy(DuoCoreConfig(preset="state", device="cpu"), ds_meta=meta).eval()
+    assert not DuoCoreConfig(preset="state").relative_ee  # the measured recipe of the README's rows
+    policy = make_policy(DuoCoreConfig(preset="state", relative_ee=True, device="cpu"), ds_meta=meta).eval()
     relative = policy.relative
     span = relative.relative_max - relative.relative_min  # (32, 18), metres for positions
     absolute_span = torch.as_tensor(meta.stats["action.ee_abs"]["max"] - meta.stats["action.ee_abs"]["min"])
@@ -141,12 +142,14 @@ def test_the_state_preset_learns_hand_targets_relative_to_the_observed_hands(tin
     kept = [i for i in range(43) if i not in relative.state_entries[positions].tolist()]
     torch.testing.assert_close(jittered[:, kept], many[:, kept], rtol=0, atol=0)
     with pytest.raises(ValueError, match="set relative_ee"):
-        DuoCoreConfig(preset="state", relative_ee=False, hand_noise=0.02)
+        DuoCoreConfig(preset="state", hand_noise=0.02)  # the preset's relative_ee is off
     with pytest.raises(ValueError, match="hand_noise must be >= 0"):
-        DuoCoreConfig(preset="state", hand_noise=-0.01)
+        DuoCoreConfig(preset="state", relative_ee=True, hand_noise=-0.01)
     with pytest.raises(ValueError, match="relative_ee needs action_representation 'ee_abs'"):
-        make_policy(DuoCoreConfig(preset="state", action_representation="joint", device="cpu"), ds_meta=meta)
-    untrained = DuoCorePolicy(DuoCoreConfig(preset="state", device="cpu", input_features=policy.config.input_features,
+        make_policy(DuoCoreConfig(preset="state", relative_ee=True, action_representation="joint", device="cpu"),
+                    ds_meta=meta)
+    untrained = DuoCorePolicy(DuoCoreConfig(preset="state", relative_ee=True, device="cpu",
+                                            input_features=policy.config.input_features,
                                             output_features=policy.config.output_features)).eval()
     with pytest.raises(RuntimeError, match="relative_ee needs the dataset's stats"):
         untrained.predict_action_chunk(batch)

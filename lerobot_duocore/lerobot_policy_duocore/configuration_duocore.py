@@ -31,10 +31,10 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: the policy copied it into its base command (the demos' command is the velocity a step later), so a base
 #: at rest stayed at rest: measured on StoreCatFood (run `state_v6`, demo 0's frame 23 cm before the drive's
 #: goal), the predicted base speed was 0.36 m/s with the recorded 0.38 m/s in the state and 0.02 m/s with 0,
-#: where the demo drove at 0.35 m/s. "state" learns the hand targets relative to the observed hands
-#: (`relative_ee`): on its own training frames (StoreCatFood, 50 demos, 6000 steps) the first predicted
-#: hand target missed the recorded one by 1.1 cm (median; 2.3 cm at the 90th percentile) with absolute
-#: targets (run `state_v8`) and by 0.14 cm (0.42 cm) relative (`state_v9`). Its learning rate and warm-up are those of its measured runs (README: 6000
+#: where the demo drove at 0.35 m/s. `relative_ee` (off in every preset) fits the hand targets closer: on
+#: its own training frames (StoreCatFood, 50 demos, 6000 steps) the first predicted hand target missed the
+#: recorded one by 1.1 cm (median; 2.3 cm at the 90th percentile) with absolute targets (run `state_v8`) and
+#: by 0.14 cm (0.42 cm) relative (`state_v9`), but no closed-loop success came of it yet (README). Its learning rate and warm-up are those of its measured runs (README: 6000
 #: steps, ~25 min).
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
@@ -74,7 +74,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "cameras": [],
         "use_environment_state": True,
         "state_exclude": list(BASE_VELOCITY_NAMES),
-        "relative_ee": True,
+        "relative_ee": False,
         "image_size": None,
         "dim_model": 128,
         "n_heads": 4,

@@ -131,9 +131,7 @@ class RelativeEEChunks(nn.Module):
         needed = {"MIN_MAX": ("min", "max"), "MEAN_STD": ("mean", "std")}.get(str(mode.value), ())
         if any(torch.isnan(stats[k]).any() for k in needed) or torch.isnan(self.relative_min).any():
             raise RuntimeError("relative_ee needs the dataset's stats: build the policy with dataset_stats and "
-                               "dataset_meta (lerobot-train does) or load a checkpoint trained with relative_ee (one "
-                               "trained before it existed loads with the state preset's relative_ee=true: set "
-                               '"relative_ee": false in its config.json)')
+                               "dataset_meta (lerobot-train does) or load a checkpoint trained with relative_ee")
         feature = PolicyFeature(type=FeatureType.ACTION, shape=(values.shape[-1],))
         step_type = UnnormalizerProcessorStep if inverse else NormalizerProcessorStep
         step = step_type(features={ACTION: feature}, norm_map={FeatureType.ACTION: mode},
