@@ -34,8 +34,8 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: where the demo drove at 0.35 m/s. `relative_ee` (off in every preset) fits the hand targets closer: on
 #: its own training frames (StoreCatFood, 50 demos, 6000 steps) the first predicted hand target missed the
 #: recorded one by 1.1 cm (median; 2.3 cm at the 90th percentile) with absolute targets (run `state_v8`) and
-#: by 0.14 cm (0.42 cm) relative (`state_v9`), but no closed-loop success came of it yet (README). Its learning rate and warm-up are those of its measured runs (README: 6000
-#: steps, ~25 min).
+#: by 0.14 cm (0.42 cm) relative (`state_v9`), but no closed-loop success came of it yet (README). The
+#: state preset's learning rate and warm-up are those of its measured runs (README: 6000 steps, ~25 min).
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
         "action_representation": "ee_delta_ego",

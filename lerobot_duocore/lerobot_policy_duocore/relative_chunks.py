@@ -113,19 +113,19 @@ class RelativeEEChunks(nn.Module):
         axis (training augmentation, `hand_noise`): anchored on a displaced hand, the relative target
         a_{t+k} - s~_t can only be met by knowing where the hand should go, not where it is."""
         entries = self.state_entries[_POSITIONS]
-        positions = self._scale(state[:, entries], "state_positions", inverse=True)
+        positions = self._scale(state[:, entries], "state", inverse=True, subset=_POSITIONS)
         out = state.clone()
-        out[:, entries] = self._scale(positions + std * torch.randn_like(positions), "state_positions", inverse=False)
+        out[:, entries] = self._scale(positions + std * torch.randn_like(positions), "state", inverse=False,
+                                      subset=_POSITIONS)
         return out
 
     def _observed(self, state: Tensor) -> Tensor:
         """(B, 18) observed hand poses in physical units from the (B, 43) normalized state."""
         return self._scale(state[:, self.state_entries], "state", inverse=True)
 
-    def _scale(self, values: Tensor, name: str, inverse: bool) -> Tensor:
-        """Normalize (or unnormalize) hand entries with `name`'s stats, exactly as LeRobot's processors do."""
-        subset = _POSITIONS if name == "state_positions" else slice(None)
-        name = name.removesuffix("_positions")
+    def _scale(self, values: Tensor, name: str, inverse: bool, subset: list[int] | slice = slice(None)) -> Tensor:
+        """Normalize (or unnormalize) hand entries (`subset` of the 18) with `name`'s ("action" or "state")
+        stats, exactly as LeRobot's processors do."""
         stats = {key: getattr(self, f"{name}_{key}")[subset] for key in _STAT_KEYS}
         mode = self.modes[name]
         needed = {"MIN_MAX": ("min", "max"), "MEAN_STD": ("mean", "std")}.get(str(mode.value), ())
