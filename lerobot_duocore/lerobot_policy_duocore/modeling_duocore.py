@@ -13,8 +13,6 @@ from diffusers.schedulers.scheduling_ddim import DDIMScheduler
 from diffusers.schedulers.scheduling_ddpm import DDPMScheduler
 from lerobot.datasets import LeRobotDatasetMetadata
 from lerobot.policies.pretrained import PreTrainedPolicy
-from lerobot.processor import NormalizerProcessorStep, TransitionKey, UnnormalizerProcessorStep
-from lerobot.processor.converters import create_transition
 from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_STATE
 from torch import Tensor, nn
 
@@ -23,7 +21,7 @@ from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
-from lerobot_policy_duocore.relative_chunks import RelativeEEChunks, relative_range
+from lerobot_policy_duocore.relative_chunks import RelativeEEChunks, relative_range, scale_by_stats
 
 #: Action statistics the policy keeps for RTG (which blends in physical units).
 _STAT_KEYS = ("min", "max", "mean", "std")
@@ -261,15 +259,9 @@ class DuoCorePolicy(PreTrainedPolicy):
     def _scale_actions(self, actions: Tensor, inverse: bool) -> Tensor:
         """Unnormalize (inverse) or normalize actions with the action column's stats, as the processors do."""
         stats = {key: getattr(self, f"action_{key}") for key in _STAT_KEYS}
-        mode = self.config.normalization_mapping["ACTION"]
-        needed = {"MIN_MAX": ("min", "max"), "MEAN_STD": ("mean", "std")}.get(str(mode.value), ())
-        if any(torch.isnan(stats[k]).any() for k in needed):
-            raise RuntimeError("RTG needs the action column's dataset stats: build the policy with dataset_stats "
-                               "(lerobot-train does) or set use_rtg=false")
-        step_type = UnnormalizerProcessorStep if inverse else NormalizerProcessorStep
-        step = step_type(features={ACTION: self.config.action_feature}, norm_map=self.config.normalization_mapping,
-                         stats={ACTION: {k: v.cpu() for k, v in stats.items()}}, device=actions.device)
-        return step(create_transition(action=actions))[TransitionKey.ACTION]
+        return scale_by_stats(actions, stats, self.config.normalization_mapping["ACTION"], inverse,
+                              "RTG needs the action column's dataset stats: build the policy with dataset_stats "
+                              "(lerobot-train does) or set use_rtg=false")
 
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict]:
         """Training loss (the denoising MSE, `DuoCoreModel.loss`) of a batch."""

@@ -33,6 +33,8 @@ from lerobot_policy_duocore.action_targets import episode_last_frames, read_colu
 ACTION_EE = np.concatenate([np.arange(29)[EE_ACTION_SLICES[f"ee_{arm}"]] for arm in ARMS])
 STATE_EE = np.concatenate([np.arange(43)[STATE_SLICES[f"ee_{arm}"]] for arm in ARMS])
 _STAT_KEYS = ("min", "max", "mean", "std")
+_NEEDS_STATS = ("relative_ee needs the dataset's stats: build the policy with dataset_stats and dataset_meta "
+                "(lerobot-train does) or load a checkpoint trained with relative_ee")
 #: The position entries (x, y, z of each hand) among the 18 hand entries.
 _POSITIONS = [0, 1, 2, 9, 10, 11]
 
@@ -126,17 +128,24 @@ class RelativeEEChunks(nn.Module):
     def _scale(self, values: Tensor, name: str, inverse: bool, subset: list[int] | slice = slice(None)) -> Tensor:
         """Normalize (or unnormalize) hand entries (`subset` of the 18) with `name`'s ("action" or "state")
         stats, exactly as LeRobot's processors do."""
+        if torch.isnan(self.relative_min).any():
+            raise RuntimeError(_NEEDS_STATS)
         stats = {key: getattr(self, f"{name}_{key}")[subset] for key in _STAT_KEYS}
-        mode = self.modes[name]
-        needed = {"MIN_MAX": ("min", "max"), "MEAN_STD": ("mean", "std")}.get(str(mode.value), ())
-        if any(torch.isnan(stats[k]).any() for k in needed) or torch.isnan(self.relative_min).any():
-            raise RuntimeError("relative_ee needs the dataset's stats: build the policy with dataset_stats and "
-                               "dataset_meta (lerobot-train does) or load a checkpoint trained with relative_ee")
-        feature = PolicyFeature(type=FeatureType.ACTION, shape=(values.shape[-1],))
-        step_type = UnnormalizerProcessorStep if inverse else NormalizerProcessorStep
-        step = step_type(features={ACTION: feature}, norm_map={FeatureType.ACTION: mode},
-                         stats={ACTION: {k: v.cpu() for k, v in stats.items()}}, device=values.device)
-        return step(create_transition(action=values))[TransitionKey.ACTION]
+        return scale_by_stats(values, stats, self.modes[name], inverse, _NEEDS_STATS)
+
+
+def scale_by_stats(values: Tensor, stats: dict[str, Tensor], mode: NormalizationMode, inverse: bool,
+                   missing: str) -> Tensor:
+    """Normalize (or unnormalize, `inverse`) the last axis of `values` with per-entry `stats`, exactly as
+    LeRobot's processors do; raises RuntimeError(`missing`) if the stats the mode needs are unset (NaN)."""
+    needed = {"MIN_MAX": ("min", "max"), "MEAN_STD": ("mean", "std")}.get(str(mode.value), ())
+    if any(torch.isnan(stats[k]).any() for k in needed):
+        raise RuntimeError(missing)
+    feature = PolicyFeature(type=FeatureType.ACTION, shape=(values.shape[-1],))
+    step_type = UnnormalizerProcessorStep if inverse else NormalizerProcessorStep
+    step = step_type(features={ACTION: feature}, norm_map={FeatureType.ACTION: mode},
+                     stats={ACTION: {k: v.cpu() for k, v in stats.items()}}, device=values.device)
+    return step(create_transition(action=values))[TransitionKey.ACTION]
 
 
 def _buffer(value: np.ndarray | None, shape: tuple[int, ...]) -> Tensor:
