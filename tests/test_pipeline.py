@@ -155,6 +155,53 @@ def test_relative_ee_learns_hand_targets_relative_to_the_observed_hands(tiny_dat
         untrained.predict_action_chunk(batch)
 
 
+def test_object_offsets_give_the_objects_relative_to_the_observed_hands(tiny_dataset, tmp_path):
+    """`object_offsets`: one more token, p_o - p_h for each listed body and hand (base frame), min-max
+    normalized over the dataset; moving the object or a hand moves it by exactly that much; the chunks
+    depend on it; it reloads with the checkpoint; a body the object state lacks is named."""
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
+    torch.manual_seed(0)
+    config = DuoCoreConfig(preset="state", object_offsets=["toy"], device="cpu")
+    policy = make_policy(config, ds_meta=meta).eval()
+    assert config.n_condition_tokens == 3 and policy.model.encoder.vector_in[2].in_features == 6
+    pre, _ = make_pre_post_processors(policy.config, dataset_stats=meta.stats)
+    dataset = LeRobotDataset(TINY_REPO, root=tiny_dataset)
+    frames = [dataset[i] for i in range(0, len(dataset), 7)]
+    keys = (OBS_STATE, OBS_ENV_STATE)
+    batch = pre({key: torch.stack([f[key] for f in frames]) for key in keys})
+    batch = {key: batch[key] for key in keys}
+    d = policy.offsets(batch[OBS_STATE], batch[OBS_ENV_STATE])
+    assert d.shape == (len(frames), 6) and d.abs().max() <= 1 + 1e-5  # the range covers the dataset
+    raw = {key: torch.stack([f[key] for f in frames]) for key in keys}
+    expected = raw[OBS_ENV_STATE][:, None, :3] - raw[OBS_STATE][:, [cv.STATE_NAMES.index(f"ee_{arm}_{c}")
+                                                                    for arm in cv.ARMS for c in "xyz"]].view(-1, 2, 3)
+    span = policy.offsets.offset_max - policy.offsets.offset_min
+    torch.testing.assert_close((d + 1) / 2 * span + policy.offsets.offset_min, expected.flatten(1), atol=1e-5, rtol=0)
+    # the toy 2 cm further along x: both hands' x offsets grow by 2 cm, nothing else moves
+    moved = {k: v.clone() for k, v in batch.items()}
+    scale = 2 / (meta.stats[OBS_ENV_STATE]["max"][0] - meta.stats[OBS_ENV_STATE]["min"][0])
+    moved[OBS_ENV_STATE][:, 0] += 0.02 * scale
+    change = (policy.offsets(moved[OBS_STATE], moved[OBS_ENV_STATE]) - d) / 2 * span
+    torch.testing.assert_close(change[:, [0, 3]], torch.full((len(frames), 2), 0.02), atol=1e-5, rtol=0)
+    assert change[:, [1, 2, 4, 5]].abs().max() < 1e-5
+    noise = torch.randn(2, 32, 29, generator=torch.Generator().manual_seed(1))
+    two = {k: v[:2] for k, v in batch.items()}
+    before, kept = policy.predict_action_chunk(two, noise), policy.offsets.offset_min.clone()
+    policy.offsets.offset_min[0] -= 0.5  # the token reaches the chunk
+    assert not torch.allclose(policy.predict_action_chunk(two, noise), before)
+    policy.offsets.offset_min.copy_(kept)
+    policy.save_pretrained(tmp_path)
+    reloaded = DuoCorePolicy.from_pretrained(tmp_path).eval()
+    torch.testing.assert_close(reloaded.offsets.state_dict(), policy.offsets.state_dict(), rtol=0, atol=0)
+    torch.testing.assert_close(reloaded.predict_action_chunk(two, noise), policy.predict_action_chunk(two, noise),
+                               rtol=0, atol=0)
+    with pytest.raises(ValueError, match=r"object_offsets names \['pouch'\].*its bodies: \['toy'\]"):
+        make_policy(DuoCoreConfig(preset="state", object_offsets=["pouch"], device="cpu"), ds_meta=meta)
+    with pytest.raises(ValueError, match="object_offsets needs"):
+        make_policy(DuoCoreConfig(preset="state", object_offsets=["toy"], use_environment_state=False, device="cpu"),
+                    ds_meta=meta)
+
+
 def test_the_pipeline_collects_trains_evaluates_and_resumes(tmp_path, capsys):
     args = ["--task", "ThrowToy", "--preset", "state", "--episodes", "2", "--steps", "4", "--save-freq", "2",
             "--batch-size", "8", "--trials", "1", "--out", str(tmp_path)]

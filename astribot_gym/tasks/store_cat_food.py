@@ -129,12 +129,17 @@ class StoreCatFoodExpert(Expert):
     lower the pouch inside, let go, back out, and sweep the door shut with the left hand.
 
     Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
-    (`approach_bag`), and the pinch point along the seams, by up to 1 cm."""
+    (`approach_bag`), where each hand hovers before it comes in to its seam, by up to 3 cm per axis
+    (`HOVER_JITTER`), and the pinch point along the seams, by up to 1 cm."""
 
     grasp_shift = 0.0
 
     PITCH = 0.6  # gripper approach below horizontal (rad)
     STANDOFF_JITTER = np.array([0.04, 0.03])  # where the base stops for the grasp: +- x, y (m)
+    #: Each hand's hover point, 12 cm back along the approach and 10 cm above its seam: +- x, y, z (m, base
+    #: frame). Demonstrations whose hands always hover at one offset from the seams come in by that constant
+    #: offset: a policy then continues the hand's motion wherever it hovers instead of reaching for the seam.
+    HOVER_JITTER = np.array([0.03, 0.03, 0.03])
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
@@ -152,8 +157,10 @@ class StoreCatFoodExpert(Expert):
         s.look_at(s.ctx.pose_in_base(BAG)[0])
         yield from self.approach_bag(s)
         for _ in range(3):  # grasp, and retry if a seam was missed
-            yield from s.move(self.grasp_poses(s, offset=0.12, lift=0.1), speed=0.15, timeout=8.0,
-                              settle=(0.01, 0.05))
+            hover = self.grasp_poses(s, offset=0.12, lift=0.1)
+            for pose in hover.values():
+                pose[:3] += s.jitter(self.HOVER_JITTER, 3)
+            yield from s.move(hover, speed=0.15, timeout=8.0, settle=(0.01, 0.05))
             yield from s.move(self.grasp_poses(s, offset=0.0), speed=0.2, timeout=4.0, settle=(0.005, 0.05))
             yield from s.grip({"left": 1.0, "right": 1.0}, seconds=0.4)
             if all(s.ctx.pads_touching(BAG, arm) == 2 for arm in cv.ARMS):

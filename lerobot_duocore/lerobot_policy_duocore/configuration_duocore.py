@@ -130,6 +130,9 @@ class DuoCoreConfig(PreTrainedConfig):
             hand positions in training (the relative targets anchored on the displaced hands), so that
             the policy must find the target from the objects rather than continue the hands' motion;
             leave the arm joints out (`state_exclude`), from which the hand pose can be recomputed.
+        object_offsets: bodies of `observation.environment_state` (by name: its `<body>_x/_y/_z` entries)
+            whose positions relative to each observed hand are one more condition token, with its own
+            modality embedding (`object_offsets.py`); needs the object state and the Astribot state.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -163,6 +166,7 @@ class DuoCoreConfig(PreTrainedConfig):
     state_exclude: list[str] | None = None
     relative_ee: bool | None = None
     hand_noise: float = 0.0
+    object_offsets: list[str] = field(default_factory=list)
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -267,10 +271,11 @@ class DuoCoreConfig(PreTrainedConfig):
 
     @property
     def n_condition_tokens(self) -> int:
-        """Camera tokens of every view, plus one for the state and one for the object state if used
-        (148 for three 224x224 views and the state)."""
+        """Camera tokens of every view, plus one each for the state, the object state and the object
+        offsets if used (148 for three 224x224 views and the state)."""
         images = sum(self.tokens_per_camera(ft.shape) for ft in self.image_features.values())
-        return images + (self.robot_state_feature is not None) + (self.env_state_feature is not None)
+        vectors = (self.robot_state_feature, self.env_state_feature)
+        return images + sum(v is not None for v in vectors) + bool(self.object_offsets)
 
     def validate_features(self) -> None:
         """Keeps the inputs the policy uses (`cameras`, the state, `use_environment_state`), checks
@@ -309,6 +314,11 @@ class DuoCoreConfig(PreTrainedConfig):
                 raise ValueError("relative_ee needs the Astribot 'observation.state' "
                                  f"({len(STATE_NAMES)} values: it holds the observed hand poses), the dataset has "
                                  f"{None if state is None else state.shape}")
+        if self.object_offsets:
+            state = self.robot_state_feature
+            if self.env_state_feature is None or state is None or state.shape != (len(STATE_NAMES),):
+                raise ValueError(f"object_offsets needs '{OBS_ENV_STATE}' (use_environment_state) and the Astribot "
+                                 f"'observation.state' ({len(STATE_NAMES)} values: it holds the observed hands)")
         if not (self.image_features or self.robot_state_feature or self.env_state_feature):
             raise ValueError("DuoCore-WB needs at least one input: a camera, the state or the object state")
         shapes = {ft.shape for ft in self.image_features.values()}

@@ -21,6 +21,7 @@ from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
+from lerobot_policy_duocore.object_offsets import OBS_OBJECT_OFFSETS, ObjectOffsets, offset_range, position_entries
 from lerobot_policy_duocore.relative_chunks import RelativeEEChunks, relative_range, scale_by_stats
 
 #: Action statistics the policy keeps for RTG (which blends in physical units).
@@ -28,12 +29,14 @@ _STAT_KEYS = ("min", "max", "mean", "std")
 
 
 class ConditionEncoder(nn.Module):
-    """Camera images, state and object state (whichever the config uses) -> condition tokens (B, N, dim).
+    """Camera images, state, object state and object offsets (whichever the config uses) -> condition
+    tokens (B, N, dim).
 
-    tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s] + [W_e e + m_e], where
-    P_c is camera c's learnable (cells x dim) positional table, m_s and m_e the state's and the object
-    state's modality embeddings, s the state without its `state_exclude` entries; then a pre-norm
-    transformer encoder and a final LayerNorm.
+    tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s] + [W_e e + m_e] + [W_d d + m_d],
+    where P_c is camera c's learnable (cells x dim) positional table, m_s, m_e and m_d the state's, the object
+    state's and the offsets' modality embeddings, s the state without its `state_exclude` entries, d the
+    objects' positions relative to the hands (`object_offsets`, in the batch as `observation.object_offsets`);
+    then a pre-norm transformer encoder and a final LayerNorm.
     """
 
     def __init__(self, config: DuoCoreConfig):
@@ -46,9 +49,11 @@ class ConditionEncoder(nn.Module):
             cells = config.tokens_per_camera(image_shape)
             self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
         # one token per vector input (batch key), each with its linear layer and modality embedding
-        features = {OBS_STATE: config.robot_state_feature, OBS_ENV_STATE: config.env_state_feature}
-        self.vectors = [key for key, feature in features.items() if feature is not None]
-        sizes = {key: features[key].shape[0] for key in self.vectors}
+        sizes = {OBS_STATE: config.robot_state_feature, OBS_ENV_STATE: config.env_state_feature}
+        sizes = {key: feature.shape[0] for key, feature in sizes.items() if feature is not None}
+        if config.object_offsets:
+            sizes[OBS_OBJECT_OFFSETS] = 6 * len(config.object_offsets)
+        self.vectors = list(sizes)
         kept = config.state_indices if OBS_STATE in sizes else None
         # derived from the config: moves with the module, not saved with it (None: the whole state)
         self.register_buffer("state_indices", None if kept is None else torch.tensor(kept), persistent=False)
@@ -205,6 +210,21 @@ class DuoCorePolicy(PreTrainedPolicy):
                 None if dataset_meta is None else relative_range(dataset_meta.root, config.action_column,
                                                                   config.chunk_size),
             )
+        self.offsets: ObjectOffsets | None = None
+        if config.object_offsets:
+            stats = dataset_stats or {}
+            entries = None
+            if dataset_meta is not None:
+                entries = position_entries(dataset_meta.features[OBS_ENV_STATE]["names"], config.object_offsets)
+            self.offsets = ObjectOffsets(
+                len(config.object_offsets),
+                config.normalization_mapping["STATE"],
+                config.normalization_mapping["ENV"],
+                entries,
+                stats.get(OBS_STATE),
+                stats.get(OBS_ENV_STATE),
+                None if entries is None else offset_range(dataset_meta.root, entries),
+            )
         self.reset()
 
     def get_optim_params(self) -> dict:
@@ -219,7 +239,7 @@ class DuoCorePolicy(PreTrainedPolicy):
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
         """(B, chunk_size, A) normalized actions for the current observation (call in eval mode)."""
-        chunk = self.model.sample(batch, noise)
+        chunk = self.model.sample(self._with_offsets(batch), noise)
         return chunk if self.relative is None else self.relative.to_absolute(chunk, batch[OBS_STATE])
 
     @torch.no_grad()
@@ -231,6 +251,12 @@ class DuoCorePolicy(PreTrainedPolicy):
             chunk = self.predict_action_chunk(batch, noise)
             self._action_queue.extend(chunk[:, : self.config.n_action_steps].transpose(0, 1))
         return self._action_queue.popleft()
+
+    def _with_offsets(self, batch: dict[str, Tensor]) -> dict[str, Tensor]:
+        """The batch with `observation.object_offsets` added when the policy uses them."""
+        if self.offsets is None:
+            return batch
+        return {**batch, OBS_OBJECT_OFFSETS: self.offsets(batch[OBS_STATE], batch[OBS_ENV_STATE])}
 
     def _select_with_rtg(self, batch: dict[str, Tensor], noise: Tensor | None) -> Tensor:
         key = (self.model.encoder.cameras + self.model.encoder.vectors)[0]
@@ -280,5 +306,6 @@ class DuoCorePolicy(PreTrainedPolicy):
             if self.training and self.config.hand_noise:
                 batch = {**batch, OBS_STATE: self.relative.jitter_observed(batch[OBS_STATE], self.config.hand_noise)}
             target = self.relative.to_relative(target, batch[OBS_STATE])
-        loss = self.model.loss(batch, target, is_pad if self.config.do_mask_loss_for_padding else None)
+        is_pad = is_pad if self.config.do_mask_loss_for_padding else None
+        loss = self.model.loss(self._with_offsets(batch), target, is_pad)
         return loss, {"loss": loss.item()}

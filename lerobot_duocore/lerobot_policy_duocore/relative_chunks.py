@@ -84,10 +84,10 @@ class RelativeEEChunks(nn.Module):
         for name, stats, entries in (("action", action_stats, ACTION_EE), ("state", state_stats, STATE_EE)):
             for key in _STAT_KEYS:
                 value = None if stats is None or stats.get(key) is None else np.asarray(stats[key])[entries]
-                self.register_buffer(f"{name}_{key}", _buffer(value, (size,)))
+                self.register_buffer(f"{name}_{key}", stat_buffer(value, (size,)))
         low, high = relative if relative is not None else (None, None)
-        self.register_buffer("relative_min", _buffer(low, (chunk_size, size)))
-        self.register_buffer("relative_max", _buffer(high, (chunk_size, size)))
+        self.register_buffer("relative_min", stat_buffer(low, (chunk_size, size)))
+        self.register_buffer("relative_max", stat_buffer(high, (chunk_size, size)))
         self.register_buffer("action_entries", torch.as_tensor(ACTION_EE), persistent=False)
         self.register_buffer("state_entries", torch.as_tensor(STATE_EE), persistent=False)
 
@@ -148,8 +148,8 @@ def scale_by_stats(values: Tensor, stats: dict[str, Tensor], mode: Normalization
     return step(create_transition(action=values))[TransitionKey.ACTION]
 
 
-def _buffer(value: np.ndarray | None, shape: tuple[int, ...]) -> Tensor:
-    """A float32 buffer of `value`, or NaNs of `shape` to be filled from a checkpoint."""
+def stat_buffer(value: np.ndarray | None, shape: tuple[int, ...]) -> Tensor:
+    """A float32 buffer of `value` (reshaped to `shape`), or NaNs of `shape` to be filled from a checkpoint."""
     if value is None:
         return torch.full(shape, float("nan"))
     return torch.as_tensor(value, dtype=torch.float32).reshape(shape)
