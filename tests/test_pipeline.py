@@ -195,6 +195,11 @@ def test_object_offsets_give_the_objects_relative_to_the_observed_hands(tiny_dat
     torch.testing.assert_close(reloaded.offsets.state_dict(), policy.offsets.state_dict(), rtol=0, atol=0)
     torch.testing.assert_close(reloaded.predict_action_chunk(two, noise), policy.predict_action_chunk(two, noise),
                                rtol=0, atol=0)
+    untrained = DuoCorePolicy(DuoCoreConfig(preset="state", object_offsets=["toy"], device="cpu",
+                                            input_features=policy.config.input_features,
+                                            output_features=policy.config.output_features)).eval()
+    with pytest.raises(RuntimeError, match="object_offsets needs the dataset's stats"):
+        untrained.predict_action_chunk(two)
     with pytest.raises(ValueError, match=r"object_offsets names \['pouch'\].*its bodies: \['toy'\]"):
         make_policy(DuoCoreConfig(preset="state", object_offsets=["pouch"], device="cpu"), ds_meta=meta)
     with pytest.raises(ValueError, match="object_offsets needs"):

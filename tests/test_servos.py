@@ -55,6 +55,26 @@ def test_gripper_opens_and_closes_within_150ms(model, data, robot, start, goal):
     assert steps * model.opt.timestep <= 0.15
 
 
+@pytest.mark.parametrize("closure", [0.0, 1.0, 0.5])
+def test_gripper_servo_settles_without_chattering(model, data, robot, closure):
+    """At rest at any closure the fingers stand still and the servo force is steady. With the damping
+    saturating the force limit (kv 300 N s/m on 0.19 kg of fingers: explicit once clipped), the open
+    gripper flipped between +-140 N every 2 ms step, its fingers bouncing by 1.5 mm, and a closing
+    gripper stalled short of a seam 3 mm off its centre."""
+    robot.load_keyframe(data, "ready")
+    data.act[robot.act_adr[-2:]] = closure
+    for _ in range(300):
+        mujoco.mj_step(model, data)
+    finger = model.joint("gripper_left_l").qposadr[0]
+    positions, forces = [], []
+    for _ in range(50):
+        mujoco.mj_step(model, data)
+        positions.append(data.qpos[finger])
+        forces.append(data.actuator_force[model.actuator("gripper_left").id])
+    assert np.ptp(positions) < 1e-4 and np.ptp(forces) < 1.0
+    assert robot.gripper_closure(data) == pytest.approx([closure, closure], abs=0.01)
+
+
 def _jaw_gap(model, data) -> float:
     pads = [model.geom(f"left_pad_{f}").id for f in "lr"]
     centres = np.linalg.norm(data.geom_xpos[pads[0]] - data.geom_xpos[pads[1]])

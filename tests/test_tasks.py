@@ -268,6 +268,27 @@ def test_cat_food_expert_stops_the_base_at_varied_spots_for_the_grasp():
     assert np.ptp(offsets[:, 0]) > 0.02 and np.ptp(offsets[:, 1]) > 0.015
 
 
+@pytest.mark.parametrize("error_cm", [(0.0, 0.0, -1.5), (0.0, 1.5, 0.0), (-1.5, 0.0, 0.0)])
+def test_cat_food_pinch_tolerates_a_target_off_by_one_and_a_half_centimetres(error_cm):
+    """A policy's pinch is never exact: with both hands' pinch targets 1.5 cm off (low, sideways, short) the
+    expert still lifts the pouch with both arms and never tips the robot. Before, 1 cm low pressed the
+    fingertips into the pouch and tipped the robot, and 1 cm sideways closed the chattering jaws on nothing."""
+    from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
+
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
+    obs, _ = env.reset(seed=0)
+    expert = StoreCatFoodExpert()
+    expert.pinch_error = np.array(error_cm) / 100
+    expert.reset(env, seed=0)
+    lifted = False
+    for _ in range(int(12.0 / 0.05)):
+        obs, _, terminated, _, info = env.step(expert.act(obs))
+        assert not info["tipped"] and not terminated
+        lifted |= info["conditions"]["store"]["lifted_with_both_arms"]
+    env.close()
+    assert lifted
+
+
 def test_door_open_and_closed(cat_food):
     env = cat_food
     closed = P.JointBelow("door", 0.1)

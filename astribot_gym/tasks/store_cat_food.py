@@ -133,8 +133,16 @@ class StoreCatFoodExpert(Expert):
     (`HOVER_JITTER`), and the pinch point along the seams, by up to 1 cm."""
 
     grasp_shift = 0.0
+    #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
+    pinch_error = np.zeros(3)
 
     PITCH = 0.6  # gripper approach below horizontal (rad)
+    #: Where the jaws close on the 5 cm tall seams, above the pouch's centre (m): 1.5 cm above the seams' middle.
+    #: Closed at the middle, the fingertips cleared the pouch's top by about 3 mm, and a pinch target 1 cm too
+    #: low pressed them into it with the servos' full force and tipped the bent-over robot; here a pinch 2 cm
+    #: off along any axis still stores the pouch (`benchmarks/grasp_tolerance.py`).
+    PINCH_Z = SEAM_Z + 0.015
+    GRIP_SECONDS = 0.4  # the jaws' closing time before the pinch is checked and the pouch lifted
     STANDOFF_JITTER = np.array([0.04, 0.03])  # where the base stops for the grasp: +- x, y (m)
     #: Each hand's hover point, 12 cm back along the approach and 10 cm above its seam: +- x, y, z (m, base
     #: frame). Demonstrations whose hands always hover at one offset from the seams come in by that constant
@@ -148,7 +156,7 @@ class StoreCatFoodExpert(Expert):
         approach = np.cos(self.PITCH) * forward - np.sin(self.PITCH) * np.array([0.0, 0.0, 1.0])
         poses = {}
         for arm, sign in (("left", 1.0), ("right", -1.0)):
-            point = p + sign * SEAM_Y * side + SEAM_Z * r[:, 2] + np.array([0.0, 0.0, lift])
+            point = p + sign * SEAM_Y * side + self.PINCH_Z * r[:, 2] + np.array([0.0, 0.0, lift])
             poses[arm] = gripper_pose(point - offset * approach, approach, side)  # camera side up
         return poses
 
@@ -161,8 +169,11 @@ class StoreCatFoodExpert(Expert):
             for pose in hover.values():
                 pose[:3] += s.jitter(self.HOVER_JITTER, 3)
             yield from s.move(hover, speed=0.15, timeout=8.0, settle=(0.01, 0.05))
-            yield from s.move(self.grasp_poses(s, offset=0.0), speed=0.2, timeout=4.0, settle=(0.005, 0.05))
-            yield from s.grip({"left": 1.0, "right": 1.0}, seconds=0.4)
+            pinch = self.grasp_poses(s)
+            for pose in pinch.values():
+                pose[:3] += self.pinch_error
+            yield from s.move(pinch, speed=0.2, timeout=4.0, settle=(0.005, 0.05))
+            yield from s.grip({"left": 1.0, "right": 1.0}, seconds=self.GRIP_SECONDS)
             if all(s.ctx.pads_touching(BAG, arm) == 2 for arm in cv.ARMS):
                 break
             yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.3)

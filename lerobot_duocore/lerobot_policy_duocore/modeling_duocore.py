@@ -22,10 +22,7 @@ from lerobot_policy_duocore.denoiser import ActionDenoiser
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
 from lerobot_policy_duocore.object_offsets import OBS_OBJECT_OFFSETS, ObjectOffsets, offset_range, position_entries
-from lerobot_policy_duocore.relative_chunks import RelativeEEChunks, relative_range, scale_by_stats
-
-#: Action statistics the policy keeps for RTG (which blends in physical units).
-_STAT_KEYS = ("min", "max", "mean", "std")
+from lerobot_policy_duocore.relative_chunks import STAT_KEYS, RelativeEEChunks, relative_range, scale_by_stats
 
 
 class ConditionEncoder(nn.Module):
@@ -185,7 +182,7 @@ class DuoCorePolicy(PreTrainedPolicy):
         self.config = config
         self.model = DuoCoreModel(config)
         action_stats = (dataset_stats or {}).get(config.action_column, {})
-        for key in _STAT_KEYS:
+        for key in STAT_KEYS:
             value = action_stats.get(key)
             default = torch.full(config.action_feature.shape, float("nan"))
             self.register_buffer(f"action_{key}", default if value is None else torch.as_tensor(value, dtype=torch.float32))
@@ -284,7 +281,7 @@ class DuoCorePolicy(PreTrainedPolicy):
 
     def _scale_actions(self, actions: Tensor, inverse: bool) -> Tensor:
         """Unnormalize (inverse) or normalize actions with the action column's stats, as the processors do."""
-        stats = {key: getattr(self, f"action_{key}") for key in _STAT_KEYS}
+        stats = {key: getattr(self, f"action_{key}") for key in STAT_KEYS}
         return scale_by_stats(actions, stats, self.config.normalization_mapping["ACTION"], inverse,
                               "RTG needs the action column's dataset stats: build the policy with dataset_stats "
                               "(lerobot-train does) or set use_rtg=false")

@@ -23,13 +23,12 @@ from torch import Tensor, nn
 
 from astribot_gym.conventions import ARMS, STATE_SLICES
 from lerobot_policy_duocore.action_targets import read_columns
-from lerobot_policy_duocore.relative_chunks import scale_by_stats, stat_buffer
+from lerobot_policy_duocore.relative_chunks import STAT_KEYS, scale_by_stats, stat_buffer
 
 #: The batch key of the offsets (computed by the policy, not a dataset column).
 OBS_OBJECT_OFFSETS = "observation.object_offsets"
 #: The observed hand positions (x, y, z of the left hand, then the right) among the 43 state entries.
 STATE_HAND_POSITIONS = np.concatenate([np.arange(43)[STATE_SLICES[f"ee_{arm}"]][:3] for arm in ARMS])
-_STAT_KEYS = ("min", "max", "mean", "std")
 _NEEDS_STATS = ("object_offsets needs the dataset's stats and names: build the policy with dataset_stats and "
                 "dataset_meta (lerobot-train does) or load a checkpoint trained with object_offsets")
 
@@ -90,8 +89,9 @@ class ObjectOffsets(nn.Module):
         flat = None if entries is None else np.asarray(entries).reshape(-1)
         for name, stats, picked, size in (("state", state_stats, STATE_HAND_POSITIONS, 6),
                                           ("env", env_stats, flat, 3 * n_bodies)):
-            for key in _STAT_KEYS:
-                value = None if stats is None or stats.get(key) is None else np.asarray(stats[key])[picked]
+            for key in STAT_KEYS:
+                missing = stats is None or picked is None or stats.get(key) is None
+                value = None if missing else np.asarray(stats[key])[picked]
                 self.register_buffer(f"{name}_{key}", stat_buffer(value, (size,)))
         low, high = offset_range if offset_range is not None else (None, None)
         self.register_buffer("offset_min", stat_buffer(low, (6 * n_bodies,)))
@@ -106,6 +106,6 @@ class ObjectOffsets(nn.Module):
         return 2 * (offsets(hands, objects) - self.offset_min) / span - 1
 
     def _unscale(self, values: Tensor, name: str) -> Tensor:
-        stats = {key: getattr(self, f"{name}_{key}") for key in _STAT_KEYS}
+        stats = {key: getattr(self, f"{name}_{key}") for key in STAT_KEYS}
         return scale_by_stats(values, stats, self.modes[name], inverse=True, missing=_NEEDS_STATS)
 

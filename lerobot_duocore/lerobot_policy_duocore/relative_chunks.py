@@ -32,7 +32,8 @@ from lerobot_policy_duocore.action_targets import episode_last_frames, read_colu
 #: The hand-pose entries of the end-effector action (29) and of the Astribot state (43).
 ACTION_EE = np.concatenate([np.arange(29)[EE_ACTION_SLICES[f"ee_{arm}"]] for arm in ARMS])
 STATE_EE = np.concatenate([np.arange(43)[STATE_SLICES[f"ee_{arm}"]] for arm in ARMS])
-_STAT_KEYS = ("min", "max", "mean", "std")
+#: The dataset stats kept as buffers for LeRobot's normalization modes.
+STAT_KEYS = ("min", "max", "mean", "std")
 _NEEDS_STATS = ("relative_ee needs the dataset's stats: build the policy with dataset_stats and dataset_meta "
                 "(lerobot-train does) or load a checkpoint trained with relative_ee")
 #: The position entries (x, y, z of each hand) among the 18 hand entries.
@@ -82,7 +83,7 @@ class RelativeEEChunks(nn.Module):
         self.modes = {"action": action_mode, "state": state_mode}
         size = len(ACTION_EE)
         for name, stats, entries in (("action", action_stats, ACTION_EE), ("state", state_stats, STATE_EE)):
-            for key in _STAT_KEYS:
+            for key in STAT_KEYS:
                 value = None if stats is None or stats.get(key) is None else np.asarray(stats[key])[entries]
                 self.register_buffer(f"{name}_{key}", stat_buffer(value, (size,)))
         low, high = relative if relative is not None else (None, None)
@@ -130,7 +131,7 @@ class RelativeEEChunks(nn.Module):
         stats, exactly as LeRobot's processors do."""
         if torch.isnan(self.relative_min).any():
             raise RuntimeError(_NEEDS_STATS)
-        stats = {key: getattr(self, f"{name}_{key}")[subset] for key in _STAT_KEYS}
+        stats = {key: getattr(self, f"{name}_{key}")[subset] for key in STAT_KEYS}
         return scale_by_stats(values, stats, self.modes[name], inverse, _NEEDS_STATS)
 
 

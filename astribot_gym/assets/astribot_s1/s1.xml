@@ -24,7 +24,9 @@
   real joints can. kv gives a damping ratio of about 1 for each joint's own inertia in the ready posture
   (MuJoCo's dampratio would use the much smaller inertia of a joint whose neighbours are free). Gripper
   act is the closure target (0 = open, 1 = closed), ctrl its rate (<= 15 /s), and one
-  actuator drives both fingers through a tendon and an equality. Gravity is compensated through the
+  actuator drives both fingers through a tendon and an equality; its kv (100 N s/m, damping ratio about 1.2
+  on the fingers' 0.19 kg) keeps dt kv / m below 2, so the servo is stable even where its force is clipped
+  (with kv 300 the clipped damping, no longer implicit, flipped the force between +-140 N every step). Gravity is compensated through the
   actuators (gravcomp + actuatorgravcomp), so it counts against the effort limits.
 
   Collision bits: robot geoms contype 1 / conaffinity 1; the base shell contype 4 / conaffinity 1, so it
@@ -406,10 +408,10 @@
     <intvelocity name="arm_right_7" class="wrist" joint="arm_right_7"/>
     <general name="gripper_left" class="s1" tendon="gripper_left" dyntype="integrator" ctrlrange="-15 15"
              actlimited="true" actrange="0 1" forcerange="-140 140" gainprm="455" biastype="affine"
-             biasprm="0 -10000 -300"/>
+             biasprm="0 -10000 -100"/>
     <general name="gripper_right" class="s1" tendon="gripper_right" dyntype="integrator" ctrlrange="-15 15"
              actlimited="true" actrange="0 1" forcerange="-140 140" gainprm="455" biastype="affine"
-             biasprm="0 -10000 -300"/>
+             biasprm="0 -10000 -100"/>
   </actuator>
 
   <!-- The wrench the ground must exert on the robot (through the base's planar joints and the directions

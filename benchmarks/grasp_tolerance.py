@@ -1,0 +1,93 @@
+"""How far off may StoreCatFood's two-handed pinch be? The scripted expert with its pinch targets displaced.
+
+A policy's hand targets are never exact. For each displacement (cm, base frame x forward, y left, z up) of
+both hands' pinch targets (`StoreCatFoodExpert.pinch_error`; the hover above the seams is not moved), the
+expert runs whole episodes on the demonstrations' seeds; printed per displacement: successes, tipped
+episodes and the lowest required wheel load (`info["min_wheel_load"]`, N; below zero the motion needs a
+wheel to pull on the floor). Writes benchmarks/results/grasp_tolerance.json.
+
+    python benchmarks/grasp_tolerance.py [--error 0 0 -1 --error 1 0 0 ...] [--pinch-z 0.095] [--seeds 4] [--workers 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections import Counter
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import astribot_gym  # noqa: F401  (registers Astribot/* ids)
+from astribot_gym.bench.backends import ProcessBackend
+from astribot_gym.bench.outcome import outcome_from_info
+from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
+
+RESULTS = Path(__file__).resolve().parent / "results" / "grasp_tolerance.json"
+DEFAULT_ERRORS = ((0, 0, 0), (0, 0, -0.5), (0, 0, -1), (0, 0, -1.5), (0, 0, 1), (1, 0, 0), (-1, 0, 0), (0, 1, 0))
+
+
+def run_episode(error_cm: tuple[float, float, float], seed: int, pinch_z: float, grip_seconds: float) -> dict:
+    """One StoreCatFood expert episode, pinching `pinch_z` (m) above the pouch's centre, its pinch targets
+    displaced by `error_cm`."""
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=(), disable_env_checker=True)
+    try:
+        obs, info = env.reset(seed=seed)
+        expert = env.unwrapped.task.expert()
+        expert.pinch_error = np.asarray(error_cm) / 100
+        expert.PINCH_Z, expert.GRIP_SECONDS = pinch_z, grip_seconds
+        expert.reset(env, seed=seed)
+        lowest, lift = np.inf, 0.0
+        while True:
+            obs, _, terminated, truncated, info = env.step(expert.act(obs))
+            lowest, lift = min(lowest, info["min_wheel_load"]), max(lift, info["wheel_lift"])
+            if terminated or truncated:
+                break
+        outcome = outcome_from_info("StoreCatFood", seed, info, env.unwrapped.data.time, 0.0, lift)
+        return {"success": outcome.success, "tipped": outcome.tipped, "failure": outcome.failure_reason,
+                "min_wheel_load": float(lowest)}
+    finally:
+        env.close()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--error", nargs=3, type=float, action="append", metavar=("DX", "DY", "DZ"),
+                        help=f"a pinch displacement (cm, base frame); repeat for several (default: {DEFAULT_ERRORS})")
+    parser.add_argument("--pinch-z", type=float, default=StoreCatFoodExpert.PINCH_Z,
+                        help="where the jaws close, m above the pouch's centre (default: the expert's)")
+    parser.add_argument("--grip-seconds", type=float, default=StoreCatFoodExpert.GRIP_SECONDS,
+                        help="the jaws' closing time before the pinch is checked (default: the expert's)")
+    parser.add_argument("--seeds", type=int, default=4, help="demonstration seeds 0..N-1")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--output", type=Path, default=RESULTS)
+    args = parser.parse_args()
+    errors = [tuple(e) for e in args.error] if args.error else [tuple(map(float, e)) for e in DEFAULT_ERRORS]
+    start = time.perf_counter()
+    jobs = [(error, seed, args.pinch_z, args.grip_seconds) for error in errors for seed in range(args.seeds)]
+    results: dict[tuple, list[dict]] = {error: [] for error in errors}
+    for (error, *_), result in ProcessBackend(args.workers).run(run_episode, jobs):
+        results[error].append(result)
+    rows = []
+    print(f"StoreCatFood expert, pinch {100 * args.pinch_z:.1f} cm above the pouch's centre, "
+          f"jaws closing for {args.grip_seconds} s, seeds 0-{args.seeds - 1}")
+    print(f"{'displacement (cm)':<20}{'success':>9}{'tipped':>8}{'lowest wheel load (N)':>24}  failures")
+    for error, episodes in results.items():
+        row = {"error_cm": list(error), "episodes": len(episodes),
+               "success": sum(e["success"] for e in episodes), "tipped": sum(e["tipped"] for e in episodes),
+               "min_wheel_load": min(e["min_wheel_load"] for e in episodes),
+               "failures": dict(Counter(e["failure"] for e in episodes if not e["success"]))}
+        rows.append(row)
+        print(f"{str(error):<20}{row['success']:>5}/{len(episodes):<3}{row['tipped']:>8}{row['min_wheel_load']:>24.0f}"
+              f"  {row['failures'] or ''}")
+    payload = {"pinch_z_m": args.pinch_z, "grip_seconds": args.grip_seconds, "seeds": args.seeds,
+               "run_seconds": round(time.perf_counter() - start, 1), "rows": rows}
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text(json.dumps(payload, indent=2) + "\n")
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()
