@@ -71,6 +71,9 @@ def test_subtask_denominators_count_only_the_trials_that_reached_the_subtask():
     text, markdown = format_table([summary]), format_markdown([summary])
     assert "throw the toy far away (>2m)" in text and " 1/2" in text and "1/3" in text
     assert "| 1/2 (20/20) |" in markdown and "expert (74)" in markdown
+    policy = summarize("ThrowToy", trials, demos=None, policy=True)  # a checkpoint whose dataset is elsewhere
+    assert "? (74)" in format_markdown([policy]) and "expert" not in format_table([policy])
+    assert "| 50 (74) |" in format_markdown([summarize("ThrowToy", trials, demos=50, policy=True)])
 
 
 def test_failure_reasons_come_from_the_subtask_conditions():

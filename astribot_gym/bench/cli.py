@@ -149,7 +149,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         progress.close()
     demos = checkpoint_demos(args.policy_path) if args.policy_path is not None else None
     outcomes = {task: [record.finished[(task, seed)] for seed in seeds] for task, seeds in plan.items()}
-    summaries = [summarize(task, outcomes[task], demos) for task in args.tasks]
+    policy = args.policy_path is not None
+    summaries = [summarize(task, outcomes[task], demos, policy) for task in args.tasks]
     payload = {
         "agent": {"name": agent.name, **{k: v for k, v in vars(agent).items()}},
         "command": args.command, "seed_offset": args.seed_offset, "seeds": plan, "backend": backend.describe(),

@@ -12,8 +12,10 @@ from astribot_gym.tasks import get_task
 from astribot_gym.tasks.paper_table import PAPER_RESULTS
 
 
-def summarize(task: str, outcomes: list[EpisodeOutcome], demos: int | None) -> dict[str, Any]:
-    """Counts for one task's trials (in seed order)."""
+def summarize(task: str, outcomes: list[EpisodeOutcome], demos: int | None,
+              policy: bool = False) -> dict[str, Any]:
+    """Counts for one task's trials (in seed order). `demos`: the episodes a `policy` was trained on (None:
+    unknown, e.g. a checkpoint whose dataset is not here); the scripted expert has none."""
     outcomes = sorted(outcomes, key=lambda o: o.seed)
     paper = PAPER_RESULTS.get(task)
     rows = []
@@ -26,7 +28,7 @@ def summarize(task: str, outcomes: list[EpisodeOutcome], demos: int | None) -> d
         rows.append(row)
     reasons = Counter(f"{o.failed_subtask or 'time limit'}: {o.failure_reason}" for o in outcomes if not o.success)
     return {
-        "task": task, "demos": demos, "trials": len(outcomes),
+        "task": task, "policy": policy, "demos": demos, "trials": len(outcomes),
         "overall": {"k": sum(o.success for o in outcomes), "n": len(outcomes)},
         "paper": None if paper is None else {"demos": paper.demos, "overall": {"k": paper.overall, "n": paper.trials}},
         "subtasks": rows,
@@ -40,7 +42,9 @@ def _frac(counts: dict[str, int] | None) -> str:
 
 
 def _demos(summary: dict[str, Any]) -> str:
-    return "expert" if summary["demos"] is None else str(summary["demos"])
+    if not summary.get("policy"):
+        return "expert"
+    return "?" if summary["demos"] is None else str(summary["demos"])
 
 
 def format_table(summaries: list[dict[str, Any]]) -> str:
