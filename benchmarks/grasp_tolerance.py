@@ -17,12 +17,10 @@ import time
 from collections import Counter
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 
-import astribot_gym  # noqa: F401  (registers Astribot/* ids)
 from astribot_gym.bench.backends import ProcessBackend
-from astribot_gym.bench.outcome import outcome_from_info
+from astribot_gym.bench.expert_runner import ExpertRunner
 from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
 
 RESULTS = Path(__file__).resolve().parent / "results" / "grasp_tolerance.json"
@@ -32,24 +30,14 @@ DEFAULT_ERRORS = ((0, 0, 0), (0, 0, -0.5), (0, 0, -1), (0, 0, -1.5), (0, 0, 1), 
 def run_episode(error_cm: tuple[float, float, float], seed: int, pinch_z: float, grip_seconds: float) -> dict:
     """One StoreCatFood expert episode, pinching `pinch_z` (m) above the pouch's centre, its pinch targets
     displaced by `error_cm`."""
-    env = gym.make("Astribot/StoreCatFood-v0", cameras=(), disable_env_checker=True)
-    try:
-        obs, info = env.reset(seed=seed)
-        expert = env.unwrapped.task.expert()
+
+    def configure(expert: StoreCatFoodExpert) -> None:
         expert.pinch_error = np.asarray(error_cm) / 100
         expert.PINCH_Z, expert.GRIP_SECONDS = pinch_z, grip_seconds
-        expert.reset(env, seed=seed)
-        lowest, lift = np.inf, 0.0
-        while True:
-            obs, _, terminated, truncated, info = env.step(expert.act(obs))
-            lowest, lift = min(lowest, info["min_wheel_load"]), max(lift, info["wheel_lift"])
-            if terminated or truncated:
-                break
-        outcome = outcome_from_info("StoreCatFood", seed, info, env.unwrapped.data.time, 0.0, lift)
-        return {"success": outcome.success, "tipped": outcome.tipped, "failure": outcome.failure_reason,
-                "min_wheel_load": float(lowest)}
-    finally:
-        env.close()
+
+    outcome = ExpertRunner(configure).run("StoreCatFood", seed)
+    return {"success": outcome.success, "tipped": outcome.tipped, "failure": outcome.failure_reason,
+            "min_wheel_load": outcome.extra["min_wheel_load"]}
 
 
 def main() -> None:
