@@ -52,7 +52,10 @@ class Skills:
 
     # ------------------------------------------------------------------------------------ primitives
     def jitter(self, scale: float | np.ndarray, size: int | None = None) -> np.ndarray | float:
-        """Uniform noise in [-scale, scale] times the expert's noise level."""
+        """Uniform noise in [-scale, scale] times the expert's noise level, drawn independently per
+        element of an array `scale` (or `size` draws of a scalar one)."""
+        if size is None:
+            size = np.shape(scale) or None
         return self.noise * self.rng.uniform(-1.0, 1.0, size) * scale
 
     def action(
@@ -164,13 +167,14 @@ class Skills:
 
     def approach(
         self, error: Callable[[], np.ndarray], max_speed: float, steps: int, settle: float,
-        accel: float | None = None,
+        accel: float | None = None, during: Iterator[np.ndarray] | None = None,
     ) -> Iterator[np.ndarray]:
         """Drive the base until `error()` (the planar offset (x, y) of where it should be, in the base
         frame, and optionally the heading it should turn by, rad) is within 1 cm (and 0.01 rad):
         velocity 1.5 /s times the offset, clipped to `max_speed` per axis (m/s, rad/s), changing by at
         most `accel` (m/s^2, rad/s^2; None: at once) per second, at most `steps` control steps; then
-        stop and wait `settle` seconds."""
+        stop and wait `settle` seconds. `during`: an arm motion (a skill's generator) run alongside,
+        each of its actions carrying the base velocity of that step; the drive waits for it to end."""
         for _ in range(steps):
             offset = np.zeros(3)
             e = np.asarray(error(), dtype=np.float64)
@@ -182,9 +186,17 @@ class Skills:
                 change = accel * cv.CONTROL_DT
                 velocity = np.clip(velocity, self.base_velocity - change, self.base_velocity + change)
             self.base_velocity = velocity
-            yield self.action()
+            yield self._next(during)
         self.base_velocity = np.zeros(3)
+        yield from during or ()
         yield from self.wait(settle)
+
+    def _next(self, motion: Iterator[np.ndarray] | None) -> np.ndarray:
+        """`motion`'s next action (with the current persistent commands), or holding once it has ended."""
+        if motion is not None:
+            for action in motion:
+                return action
+        return self.action()
 
     def approach_frame(
         self, body: str, point: np.ndarray, max_speed: float, steps: int, settle: float,

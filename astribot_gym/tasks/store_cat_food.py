@@ -125,12 +125,13 @@ SUBTASKS = (
 
 class StoreCatFoodExpert(Expert):
     """Bend down, pinch both top seams (grippers pitched down, jaws across the seams), lift, bring the pouch in
-    to the chest (`carry`), drive to the cabinet,
+    to the chest while driving to the cabinet (`carry_to_cabinet`),
     lower the pouch inside, let go, back out, and sweep the door shut with the left hand.
 
     Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
     (`approach_bag`), where each hand hovers before it comes in to its seam, by up to 3 cm per axis
-    (`HOVER_JITTER`), and the pinch point along the seams, by up to 1 cm."""
+    (`HOVER_JITTER`), the pinch point along the seams, by up to 1 cm, and where the base stops in front of
+    the cabinet, by up to 4 cm along and 3 cm across (`CABINET_JITTER`)."""
 
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
@@ -148,6 +149,9 @@ class StoreCatFoodExpert(Expert):
     #: frame). Demonstrations whose hands always hover at one offset from the seams come in by that constant
     #: offset: a policy then continues the hand's motion wherever it hovers instead of reaching for the seam.
     HOVER_JITTER = np.array([0.03, 0.03, 0.03])
+    DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
+    #: Where the base stops in front of the cabinet to put the pouch in: 0.62 m from its front face, +- x, y (m).
+    CABINET_JITTER = np.array([0.04, 0.03])
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
@@ -180,8 +184,7 @@ class StoreCatFoodExpert(Expert):
         held = {arm: s.target(arm) for arm in cv.ARMS}
         lifted = {arm: pose + np.r_[0.0, 0.0, 0.34, np.zeros(6)] for arm, pose in held.items()}
         yield from s.move(lifted, speed=0.25, timeout=4.0, settle=(0.02, 0.1))
-        yield from self.carry(s)
-        yield from self.drive_to_cabinet(s)
+        yield from self.carry_to_cabinet(s)
         yield from self.insert(s)
         yield from self.close_door(s)
 
@@ -195,25 +198,37 @@ class StoreCatFoodExpert(Expert):
         yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - standoff, max_speed=0.3, steps=100,
                               settle=0.3)
 
-    def carry(self, s: Skills) -> Iterator[np.ndarray]:
-        """Bring the lifted pouch in to CARRY_POSITION, so the torso stands upright for the drive.
+    def carry_to_cabinet(self, s: Skills) -> Iterator[np.ndarray]:
+        """Bring the lifted pouch in to CARRY_POSITION, so the torso stands upright for the drive, while
+        the base sets off for the cabinet, its speed rising by at most DRIVE_ACCEL.
 
         Held out where it was lifted, with the torso bent over it, the robot's centre of mass is ~12 cm
-        ahead of the base centre (the wheels are 21.6 cm ahead): the drive's acceleration then needs
-        negative wheel loads, and a policy copying that carry tips. Carried in, the centre of mass is
-        within 1 cm of the base centre. The drive starts as the hands arrive, without waiting for them to
-        settle: a demonstration that stands still there, then drives, shows a policy a state from which
-        it both stays and goes (the `state` policy trained on such demos stayed)."""
+        ahead of the base centre (the wheels are 21.6 cm ahead); braking then needs negative wheel loads,
+        and a policy copying that carry tips. Carried in, the centre of mass is within 1 cm of the base
+        centre; the drive brakes as the pouch arrives, and no wheel lifts (100 of 100 episodes). Demonstrations
+        that first carry and then drive start the base at one moment no state shows (when the hands'
+        targets arrive, the hands a little behind): the `state` policies trained on them (runs `state_v3`
+        to `state_v16`) brought the pouch in and stood with it, the cabinet 1.3 m away. Setting off as
+        the carry begins, the base's speed follows what a state shows: how far the cabinet is and how far
+        the pouch has come in. The base stops anywhere within CABINET_JITTER of its spot in front of
+        the cabinet, and `insert` puts the pouch in from there: demonstrations that always stop at one
+        spot show a policy one insertion, which it then replays wherever its base stopped (run
+        `state_v17`: bases that crept 4-12 cm past the spot pushed the pouch into the cabinet's front)."""
         bag = s.ctx.pose_in_base(BAG)[0]
         shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
-        yield from s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
+        carry = s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
+        standoff, lateral = np.array([0.62, 0.0]) + s.jitter(self.CABINET_JITTER)
+        yield from self.drive_to_cabinet(s, standoff, lateral, accel=self.DRIVE_ACCEL, during=carry)
 
-    def drive_to_cabinet(self, s: Skills, standoff: float = 0.62, lateral: float = 0.0) -> Iterator[np.ndarray]:
+    def drive_to_cabinet(
+        self, s: Skills, standoff: float = 0.62, lateral: float = 0.0, accel: float | None = None,
+        during: Iterator[np.ndarray] | None = None,
+    ) -> Iterator[np.ndarray]:
         """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the
-        right of its centre line."""
+        right of its centre line (`accel`, `during`: as `Skills.approach`)."""
         # the cabinet is seen `lateral` to the left
         yield from s.approach(lambda: s.ctx.in_base(s.ctx.position(CABINET))[:2] - [standoff, lateral],
-                              max_speed=0.4, steps=200, settle=0.5)
+                              max_speed=0.4, steps=200, settle=0.5, accel=accel, during=during)
 
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
         cabinet = s.ctx.in_base(s.ctx.position(CABINET))
