@@ -130,8 +130,8 @@ class StoreCatFoodExpert(Expert):
 
     Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
     (`approach_bag`), where each hand hovers before it comes in to its seam, by up to 3 cm per axis
-    (`HOVER_JITTER`), the pinch point along the seams, by up to 1 cm, and where the base stops in front of
-    the cabinet, by up to 4 cm along and 3 cm across (`CABINET_JITTER`)."""
+    (`HOVER_JITTER`), the pinch point along the seams, by up to 1 cm, and how far the drive overshoots its
+    spot in front of the cabinet before it comes back, 0-4 cm (`OVERSHOOT`)."""
 
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
@@ -150,8 +150,8 @@ class StoreCatFoodExpert(Expert):
     #: offset: a policy then continues the hand's motion wherever it hovers instead of reaching for the seam.
     HOVER_JITTER = np.array([0.03, 0.03, 0.03])
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
-    #: Where the base stops in front of the cabinet to put the pouch in: 0.62 m from its front face, +- x, y (m).
-    CABINET_JITTER = np.array([0.04, 0.03])
+    CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
+    OVERSHOOT = 0.02  # how far the drive goes past that spot before it comes back, on average (m; up to 2x)
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
@@ -210,25 +210,31 @@ class StoreCatFoodExpert(Expert):
         targets arrive, the hands a little behind): the `state` policies trained on them (runs `state_v3`
         to `state_v16`) brought the pouch in and stood with it, the cabinet 1.3 m away. Setting off as
         the carry begins, the base's speed follows what a state shows: how far the cabinet is and how far
-        the pouch has come in. The base stops anywhere within CABINET_JITTER of its spot in front of
-        the cabinet, and `insert` puts the pouch in from there: demonstrations that always stop at one
-        spot show a policy one insertion, which it then replays wherever its base stopped (run
-        `state_v17`: bases that crept 4-12 cm past the spot pushed the pouch into the cabinet's front)."""
+        the pouch has come in.
+
+        It drives past its spot in front of the cabinet by up to 2 * OVERSHOOT and comes back to it
+        (a recovery, as DART's perturbed demonstrations show one): a demonstration that only ever comes
+        in from afar, its speed decaying toward the spot, shows a policy no state past the spot, and the
+        `state` policies crept on past it (runs `state_v17`, `state_v18`: 0.02-0.06 m/s, 8-12 cm past by
+        the time the pouch went in, pushed against the cabinet's front). The spot itself is fixed, as
+        the scene shows it (run `state_v18`'s demonstrations stopped anywhere within 4 cm of it: from the
+        same state they both stood and drove on, and its policy drove on)."""
         bag = s.ctx.pose_in_base(BAG)[0]
         shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
         carry = s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
-        standoff, lateral = np.array([0.62, 0.0]) + s.jitter(self.CABINET_JITTER)
-        yield from self.drive_to_cabinet(s, standoff, lateral, accel=self.DRIVE_ACCEL, during=carry)
+        past = self.CABINET_STANDOFF - self.OVERSHOOT - s.jitter(self.OVERSHOOT)
+        yield from self.drive_to_cabinet(s, past, accel=self.DRIVE_ACCEL, during=carry, settle=0.0)
+        yield from self.drive_to_cabinet(s, self.CABINET_STANDOFF)
 
     def drive_to_cabinet(
-        self, s: Skills, standoff: float = 0.62, lateral: float = 0.0, accel: float | None = None,
-        during: Iterator[np.ndarray] | None = None,
+        self, s: Skills, standoff: float, lateral: float = 0.0, accel: float | None = None,
+        during: Iterator[np.ndarray] | None = None, settle: float = 0.5,
     ) -> Iterator[np.ndarray]:
         """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the
-        right of its centre line (`accel`, `during`: as `Skills.approach`)."""
+        right of its centre line (`accel`, `during`, `settle`: as `Skills.approach`)."""
         # the cabinet is seen `lateral` to the left
         yield from s.approach(lambda: s.ctx.in_base(s.ctx.position(CABINET))[:2] - [standoff, lateral],
-                              max_speed=0.4, steps=200, settle=0.5, accel=accel, during=during)
+                              max_speed=0.4, steps=200, settle=settle, accel=accel, during=during)
 
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
         cabinet = s.ctx.in_base(s.ctx.position(CABINET))
@@ -258,7 +264,7 @@ class StoreCatFoodExpert(Expert):
         yield from s.move({"left": clear, "right": tucked}, speed=0.3, timeout=6.0, settle=(0.03, 0.2),
                           torso=np.array([0.0, 0.0, 0.5, 0.3]), torso_speed=0.4)
         # stand right of the centre line
-        yield from self.drive_to_cabinet(s, standoff=0.62, lateral=0.15)
+        yield from self.drive_to_cabinet(s, self.CABINET_STANDOFF, lateral=0.15)
         yield from self.push_door(s, radius=0.35, down_to=0.06)
         yield from s.move({"left": clear}, speed=0.5, timeout=3.0, settle=None)
         yield from s.wait(1.5)
