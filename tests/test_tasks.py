@@ -289,7 +289,6 @@ def test_cat_food_pinch_tolerates_a_target_off_by_one_and_a_half_centimetres(err
     assert lifted
 
 
-
 def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_recovers_from_an_overshoot():
     """The demonstrations must never hold the pouch at the chest with the base at rest and the cabinet still
     far: from such a state the expert once both stood (until its carry's targets arrived) and drove, and the
@@ -331,117 +330,6 @@ def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_recovers_from_an_o
     assert max(overshoots) <= 2 * StoreCatFoodExpert.OVERSHOOT + 0.012
 
 
-@pytest.mark.parametrize("error_cm", [(0.0, 0.0, -1.5), (0.0, 1.5, 0.0), (-1.5, 0.0, 0.0)])
-def test_cat_food_pinch_tolerates_a_target_off_by_one_and_a_half_centimetres(error_cm):
-    """A policy's pinch is never exact: with both hands' pinch targets 1.5 cm off (low, sideways, short) the
-    expert still lifts the pouch with both arms and never tips the robot. Before, 1 cm low pressed the
-    fingertips into the pouch and tipped the robot, and 1 cm sideways closed the chattering jaws on nothing."""
-    from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
-
-    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
-    obs, _ = env.reset(seed=0)
-    expert = StoreCatFoodExpert()
-    expert.pinch_error = np.array(error_cm) / 100
-    expert.reset(env, seed=0)
-    lifted = False
-    for _ in range(int(12.0 / 0.05)):
-        obs, _, terminated, _, info = env.step(expert.act(obs))
-        assert not info["tipped"] and not terminated
-        lifted |= info["conditions"]["store"]["lifted_with_both_arms"]
-    env.close()
-    assert lifted
-
-
-
-def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_stops_at_varied_spots():
-    """The demonstrations must never hold the pouch at the chest with the base at rest and the cabinet still
-    far: from such a state the expert once both stood (until its carry's targets arrived) and drove, and the
-    `state` policies trained on it stood. The base sets off as the carry begins, its command rising by at most
-    DRIVE_ACCEL, and is already driving before the pouch has come in. It stops in front of the cabinet within
-    CABINET_JITTER of 0.62 m, at spots that differ (so the insertion is shown from more than one)."""
-    from astribot_gym import conventions as cv
-    from astribot_gym.tasks.store_cat_food import BAG, CABINET, CARRY_POSITION, StoreCatFoodExpert
-
-    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
-    ctx, base = env.unwrapped.ctx, cv.EE_ACTION_SLICES["base"]
-    stops = []
-    for seed in range(2):
-        obs, _ = env.reset(seed=seed)
-        expert = StoreCatFoodExpert()
-        expert.reset(env, seed=seed)
-        commands, heights, distances = [], [], []
-        for _ in range(int(15.0 / cv.CONTROL_DT)):
-            action = expert.act(obs)
-            obs, _, terminated, _, info = env.step(action)
-            assert not terminated
-            commands.append(action[base][0])
-            heights.append(ctx.pose_in_base(BAG)[0][2])
-            distances.append(ctx.in_base(ctx.position(CABINET))[0])
-        commands, heights, distances = map(np.array, (commands, heights, distances))
-        assert info["conditions"]["store"]["lifted_with_both_arms"] and distances[-1] < distances[0] - 0.5
-        lifted = heights[1:] > 0.1
-        assert np.max(np.diff(commands)[lifted]) <= StoreCatFoodExpert.DRIVE_ACCEL * cv.CONTROL_DT + 1e-9
-        carried, far = heights > CARRY_POSITION[1] - 0.02, distances > distances[0] - 0.3
-        assert np.any(carried) and np.all(commands[carried & far] > 0.15)
-        assert np.any((commands > 0.15) & (heights < CARRY_POSITION[1] - 0.1))  # driving while the pouch comes in
-        stops.append(ctx.in_base(ctx.position(CABINET))[:2])
-    env.close()
-    offsets = np.array(stops) - [0.62, 0.0]
-    assert np.all(np.abs(offsets) <= StoreCatFoodExpert.CABINET_JITTER + 0.012)  # the approach stops within 1 cm
-    assert np.ptp(offsets[:, 0]) > 0.02
-
-
-@pytest.mark.parametrize("error_cm", [(0.0, 0.0, -1.5), (0.0, 1.5, 0.0), (-1.5, 0.0, 0.0)])
-def test_cat_food_pinch_tolerates_a_target_off_by_one_and_a_half_centimetres(error_cm):
-    """A policy's pinch is never exact: with both hands' pinch targets 1.5 cm off (low, sideways, short) the
-    expert still lifts the pouch with both arms and never tips the robot. Before, 1 cm low pressed the
-    fingertips into the pouch and tipped the robot, and 1 cm sideways closed the chattering jaws on nothing."""
-    from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
-
-    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
-    obs, _ = env.reset(seed=0)
-    expert = StoreCatFoodExpert()
-    expert.pinch_error = np.array(error_cm) / 100
-    expert.reset(env, seed=0)
-    lifted = False
-    for _ in range(int(12.0 / 0.05)):
-        obs, _, terminated, _, info = env.step(expert.act(obs))
-        assert not info["tipped"] and not terminated
-        lifted |= info["conditions"]["store"]["lifted_with_both_arms"]
-    env.close()
-    assert lifted
-
-
-
-def test_cat_food_expert_drives_off_as_the_pouch_comes_in():
-    """The demonstrations must never hold the pouch at the chest with the base at rest and the cabinet still
-    far: from such a state the expert once both stood (until its carry's targets arrived) and drove, and the
-    `state` policies trained on it stood. The base sets off as the carry begins, its command rising by at most
-    DRIVE_ACCEL, and is already driving before the pouch has come in."""
-    from astribot_gym import conventions as cv
-    from astribot_gym.tasks.store_cat_food import BAG, CABINET, CARRY_POSITION, StoreCatFoodExpert
-
-    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
-    obs, _ = env.reset(seed=0)
-    expert = StoreCatFoodExpert()
-    expert.reset(env, seed=0)
-    ctx, base = env.unwrapped.ctx, cv.EE_ACTION_SLICES["base"]
-    commands, heights, distances = [], [], []
-    for _ in range(int(16.0 / cv.CONTROL_DT)):
-        action = expert.act(obs)
-        obs, _, terminated, _, info = env.step(action)
-        assert not terminated
-        commands.append(action[base][0])
-        heights.append(ctx.pose_in_base(BAG)[0][2])
-        distances.append(ctx.in_base(ctx.position(CABINET))[0])
-    env.close()
-    commands, heights, distances = map(np.array, (commands, heights, distances))
-    assert info["conditions"]["store"]["lifted_with_both_arms"] and distances[-1] < distances[0] - 0.5
-    lifted = heights[1:] > 0.1
-    assert np.max(np.diff(commands)[lifted]) <= StoreCatFoodExpert.DRIVE_ACCEL * cv.CONTROL_DT + 1e-9
-    carried, far = heights > CARRY_POSITION[1] - 0.02, distances > distances[0] - 0.3
-    assert np.any(carried) and np.all(commands[carried & far] > 0.15)
-    assert np.any((commands > 0.15) & (heights < CARRY_POSITION[1] - 0.1))  # driving while the pouch comes in
 def test_door_open_and_closed(cat_food):
     env = cat_food
     closed = P.JointBelow("door", 0.1)
