@@ -215,7 +215,7 @@ class StoreCatFoodExpert(Expert):
         It drives past its spot in front of the cabinet by up to 2 * OVERSHOOT and comes back to it
         (a recovery, as DART's perturbed demonstrations show one): a demonstration that only ever comes
         in from afar, its speed decaying toward the spot, shows a policy no state past the spot, and the
-        `state` policies crept on past it (runs `state_v17`, `state_v18`: 0.02-0.06 m/s, 8-12 cm past by
+        `state` policies crept on past it (runs `state_v17`, `state_v18`: 0.02-0.06 m/s, 12 cm past by
         the time the pouch went in, pushed against the cabinet's front). The spot itself is fixed, as
         the scene shows it (run `state_v18`'s demonstrations stopped anywhere within 4 cm of it: from the
         same state they both stood and drove on, and its policy drove on)."""
