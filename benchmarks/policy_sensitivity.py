@@ -3,12 +3,16 @@
 On one recorded frame (`--episode`, `--time`), each named entry of `observation.state` or
 `observation.environment_state` is shifted by `--shift` (metres for positions) and the predicted chunk is
 sampled again from the same noise; printed: how far each hand's target moves at the chunk's first step and
-at step `--step` (cm). A policy that reaches for the objects moves its hand targets with the object's pose;
-one that only continues its hands' own motion moves them with the observed hands (causal confusion). Writes
-benchmarks/results/policy_sensitivity.json (one entry per checkpoint and frame).
+at step `--step` (cm), and how the base command (vx, vy, wz) changes at the first step (m/s, rad/s). A policy
+that reaches for the objects moves its hand targets with the object's pose; one that only continues its
+hands' own motion moves them with the observed hands (causal confusion). A base that servos to a spot in the
+scene changes its command with that spot's distance: the StoreCatFood expert by 1.5 /s times the shift
+(`Skills.approach`). Writes benchmarks/results/policy_sensitivity.json (one entry per checkpoint and frame).
 
     python benchmarks/policy_sensitivity.py --policy.path outputs/pipeline/StoreCatFood/state_v10/train/checkpoints/last/pretrained_model \
         --dataset outputs/pipeline/StoreCatFood/dataset_64px_state --time 4.0 --entries cat_food_x cat_food_y ee_left_y
+    python benchmarks/policy_sensitivity.py --policy.path <checkpoint> --dataset <its dataset> --time 14.5 \
+        --entries cabinet_x --shift -0.04
 """
 
 from __future__ import annotations
@@ -54,6 +58,7 @@ def main() -> None:
     observation = {INPUTS[k]: data[k][frame][None].astype(np.float32) for k in keys}
     policy = LeRobotChunkPolicy.from_pretrained(args.policy_path, device="cpu")
     hands = {arm: cv.EE_ACTION_SLICES[f"ee_{arm}"] for arm in cv.ARMS}
+    base = cv.EE_ACTION_SLICES["base"]
 
     def chunk(obs: dict[str, np.ndarray]) -> np.ndarray:
         torch.manual_seed(0)  # the same initial noise for every sample
@@ -61,8 +66,9 @@ def main() -> None:
 
     reference = chunk(observation)
     rows = []
-    print(f"{args.policy_path}, episode {args.episode} at {args.time} s, each entry +{args.shift}:")
-    print(f"{'entry':<16} " + " ".join(f"{arm} k=0 / k={args.step} (cm)".ljust(26) for arm in cv.ARMS))
+    print(f"{args.policy_path}, episode {args.episode} at {args.time} s, each entry {args.shift:+}:")
+    print(f"{'entry':<16} " + " ".join(f"{arm} k=0 / k={args.step} (cm)".ljust(26) for arm in cv.ARMS)
+          + " base change k=0 (vx, vy, wz)")
     for entry in args.entries:
         key = next(k for k in keys if entry in names[k])
         shifted = {k: v.copy() for k, v in observation.items()}
@@ -72,8 +78,10 @@ def main() -> None:
         for arm, block in hands.items():
             change = np.linalg.norm(moved[:, block][:, :3] - reference[:, block][:, :3], axis=1) * 100
             row[arm] = [round(float(change[0]), 3), round(float(change[args.step]), 3)]
+        row["base"] = [round(float(v), 4) for v in moved[0, base] - reference[0, base]]
         rows.append(row)
-        print(f"{entry:<16} " + " ".join(f"{row[arm][0]:.2f} / {row[arm][1]:.2f}".ljust(26) for arm in cv.ARMS))
+        print(f"{entry:<16} " + " ".join(f"{row[arm][0]:.2f} / {row[arm][1]:.2f}".ljust(26) for arm in cv.ARMS)
+              + " " + ", ".join(f"{v:+.3f}" for v in row["base"]))
     payload = json.loads(args.output.read_text()) if args.output.exists() else {}
     payload[f"{args.policy_path}@{args.episode}:{args.time}"] = {"shift": args.shift, "step": args.step, "rows": rows}
     args.output.parent.mkdir(parents=True, exist_ok=True)

@@ -58,8 +58,8 @@ def test_policy_speed_benchmark_writes_json(tmp_path):
 
 
 def test_policy_sensitivity_benchmark_on_the_shipped_checkpoint(tiny_dataset, tmp_path):
-    """How far the shipped ThrowToy policy's hand targets move when the toy or the observed hand moves;
-    an entry in neither input is refused by name."""
+    """How far the shipped ThrowToy policy's hand targets and base command move when the toy or the observed
+    hand moves; an entry in neither input is refused by name."""
     out = tmp_path / "sensitivity.json"
     script = str(ROOT / "benchmarks" / "policy_sensitivity.py")
     common = ["--policy.path", str(ROOT / "benchmarks" / "checkpoints" / "ThrowToy-state"), "--dataset",
@@ -69,6 +69,8 @@ def test_policy_sensitivity_benchmark_on_the_shipped_checkpoint(tiny_dataset, tm
     (result,) = json.loads(out.read_text()).values()
     assert [row["entry"] for row in result["rows"]] == ["toy_x", "ee_right_x"]
     assert all(0 <= v < 100 for row in result["rows"] for arm in ("left", "right") for v in row[arm])
+    # the base command's change (vx, vy, wz), bounded by the base's speed limits
+    assert all(len(row["base"]) == 3 and max(map(abs, row["base"])) < 2.0 for row in result["rows"])
     bad = subprocess.run([sys.executable, script, *common, "--entries", "toy_height"], capture_output=True,
                          text=True, timeout=300)
     assert bad.returncode != 0 and "['toy_height'] are in neither input" in bad.stderr
