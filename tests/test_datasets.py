@@ -147,7 +147,10 @@ def test_collect_rejects_bad_arguments(tmp_path):
         collect.parse_args(["--task", "MakeCoffee"])
     with pytest.raises(SystemExit):
         collect.parse_args(["--task", "ThrowToy", "--episodes", "0"])
+    with pytest.raises(SystemExit):
+        collect.parse_args(["--task", "StoreCatFood", "--dart", "0.04", "-0.01", "0"])
     args = collect.parse_args(["--task", "StoreCatFood"])
     assert args.episodes == 50 and args.root == Path("outputs/datasets/StoreCatFood")
+    assert args.dart is None  # (the expert's own DART_SIGMA)
     with pytest.raises(SystemExit):
         replay.parse_args(["--root", str(tmp_path)])

@@ -74,3 +74,15 @@ def test_policy_sensitivity_benchmark_on_the_shipped_checkpoint(tiny_dataset, tm
     bad = subprocess.run([sys.executable, script, *common, "--entries", "toy_height"], capture_output=True,
                          text=True, timeout=300)
     assert bad.returncode != 0 and "['toy_height'] are in neither input" in bad.stderr
+
+
+def test_base_feedback_fit_names_what_it_cannot_fit(tiny_dataset, tmp_path):
+    """The fit needs perturbed frames near the setpoint of a named environment-state entry: the ThrowToy
+    demonstrations (no base perturbation) and an unknown entry are refused by name."""
+    script = str(ROOT / "benchmarks" / "base_feedback_fit.py")
+    common = ["--policy.path", str(ROOT / "benchmarks" / "checkpoints" / "ThrowToy-state"), "--dataset",
+              str(tiny_dataset), "--setpoint", "0.5", "--output", str(tmp_path / "fit.json")]
+    for entry, message in (("toy_x", "only 0 perturbed frames"), ("cabinet_x", "'cabinet_x' is not an entry")):
+        run = subprocess.run([sys.executable, script, *common, "--entry", entry], capture_output=True, text=True,
+                             timeout=300)
+        assert run.returncode != 0 and message in run.stderr, run.stderr[-500:]

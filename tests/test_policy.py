@@ -197,6 +197,41 @@ def test_training_overfits_a_tiny_batch(tiny_dataset, prediction_type):
         assert error.mean() < 0.05  # normalized units: actions span [-1, 1]
 
 
+def test_base_loss_weight_weighs_the_base_commands_error(tiny_dataset):
+    """With `base_loss_weight` w the loss is the mean of each entry's squared error times its weight (w for
+    vx, vy, wz, 1 for the other entries, scaled to average 1): the same noise and diffusion steps give the
+    unweighted loss when w is 1, and the base's error counts w times as much as an arm's."""
+    weighted, pre, _, dataset = from_dataset(tiny_dataset, base_loss_weight=10.0)
+    plain, _, _, _ = from_dataset(tiny_dataset)
+    plain.load_state_dict(weighted.state_dict())
+    batch = pre(first_batch(dataset))
+    errors = {}
+    for name, policy in (("weighted", weighted), ("plain", plain)):
+        policy.eval()
+        captured = {}
+        original = policy.model.denoiser.forward
+
+        def denoise(*args, _original=original, _captured=captured):
+            _captured["prediction"] = _original(*args)
+            return _captured["prediction"]
+
+        policy.model.denoiser.forward = denoise
+        torch.manual_seed(7)
+        with torch.no_grad():
+            errors[name] = (policy.forward(batch)[0].item(), captured["prediction"])
+    prediction = errors["plain"][1]
+    target = batch["action"]  # (the "sample" prediction of the cpu preset: the clean chunk is the goal)
+    keep = ~batch["action_is_pad"]
+    squared = ((prediction - target) ** 2)[keep]  # (N, 29)
+    weights = torch.ones(29)
+    weights[:3] = 10.0
+    weights = weights / weights.mean()
+    assert errors["plain"][0] == pytest.approx(squared.mean().item(), rel=1e-5)
+    assert errors["weighted"][0] == pytest.approx((squared * weights).mean().item(), rel=1e-5)
+    with pytest.raises(ValueError, match="base_loss_weight"):
+        DuoCoreConfig(device="cpu", base_loss_weight=0.0)
+
+
 def test_checkpoint_reloads_to_identical_outputs(tiny_dataset, tmp_path):
     policy, pre, post, dataset = from_dataset(tiny_dataset)
     policy.eval()

@@ -289,45 +289,43 @@ def test_cat_food_pinch_tolerates_a_target_off_by_one_and_a_half_centimetres(err
     assert lifted
 
 
-def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_recovers_from_an_overshoot():
+def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_keeps_station_at_the_cabinet():
     """The demonstrations must never hold the pouch at the chest with the base at rest and the cabinet still
     far: from such a state the expert once both stood (until its carry's targets arrived) and drove, and the
     `state` policies trained on it stood. The base sets off as the carry begins, its command rising by at most
-    DRIVE_ACCEL, and is already driving before the pouch has come in. The drive may go past the spot in front
-    of the cabinet and then comes back to it (so a policy sees what to do past it), and ends at that spot."""
+    DRIVE_ACCEL, and is already driving before the pouch has come in. At the spot in front of the cabinet it
+    keeps station while the pouch goes in: its command stays the law of the cabinet's distance (1.5 /s times
+    the offset), never a hold wherever the base happens to be."""
     from astribot_gym import conventions as cv
     from astribot_gym.tasks.store_cat_food import BAG, CABINET, CARRY_POSITION, StoreCatFoodExpert
 
     env = gym.make("Astribot/StoreCatFood-v0", cameras=())
     ctx, base = env.unwrapped.ctx, cv.EE_ACTION_SLICES["base"]
     spot = StoreCatFoodExpert.CABINET_STANDOFF
-    stops, overshoots, came_back = [], [], []
     for seed in range(2):
         obs, _ = env.reset(seed=seed)
         expert = StoreCatFoodExpert()
         expert.reset(env, seed=seed)
-        commands, heights, distances = [], [], []
-        for _ in range(int(16.0 / cv.CONTROL_DT)):
+        commands, heights, distances, station = [], [], [], []
+        for _ in range(int(19.0 / cv.CONTROL_DT)):
+            distances.append(ctx.in_base(ctx.position(CABINET))[0])
             action = expert.act(obs)
+            station.append(expert.perturbable)
             obs, _, terminated, _, info = env.step(action)
             assert not terminated
             commands.append(action[base][0])
             heights.append(ctx.pose_in_base(BAG)[0][2])
-            distances.append(ctx.in_base(ctx.position(CABINET))[0])
-        commands, heights, distances = map(np.array, (commands, heights, distances))
+        commands, heights, distances, station = map(np.array, (commands, heights, distances, station))
         assert info["conditions"]["store"]["lifted_with_both_arms"] and distances[-1] < distances[0] - 0.5
         lifted = heights[1:] > 0.1
         assert np.max(np.diff(commands)[lifted]) <= StoreCatFoodExpert.DRIVE_ACCEL * cv.CONTROL_DT + 1e-9
         carried, far = heights > CARRY_POSITION[1] - 0.02, distances > distances[0] - 0.3
         assert np.any(carried) and np.all(commands[carried & far] > 0.15)
         assert np.any((commands > 0.15) & (heights < CARRY_POSITION[1] - 0.1))  # driving while the pouch comes in
-        stops.append(distances[-1])
-        overshoots.append(spot - distances.min())
-        came_back.append(np.any(commands[1:][lifted] < -0.01))
+        arrived = station & (np.abs(distances - spot) < 0.012) & (heights < CARRY_POSITION[1] - 0.1)
+        assert arrived.sum() > 20  # at the spot with the pouch going down, still under feedback
+        np.testing.assert_allclose(commands[arrived], 1.5 * (distances[arrived] - spot), atol=1e-6)
     env.close()
-    assert np.all(np.abs(np.array(stops) - spot) < 0.012)  # the approach stops within 1 cm
-    assert max(overshoots) > 0.015 and any(came_back)
-    assert max(overshoots) <= 2 * StoreCatFoodExpert.OVERSHOOT + 0.012
 
 
 def test_door_open_and_closed(cat_food):

@@ -17,7 +17,12 @@ class Expert(abc.ABC):
     It reads privileged simulation state (object poses) through `Skills` and returns actions of the
     env's action space (the EE mode, in the env's representation). Small controlled noise (`noise`
     times a per-episode random draw) varies grasp points, speeds and timings between demonstrations.
+    `DART_SIGMA`: the standard deviation (vx, vy, wz; m/s, rad/s) of the perturbation the recorder adds
+    to the executed base velocity while `perturbable` (`astribot_gym.recording.BasePerturbation`);
+    zero: none.
     """
+
+    DART_SIGMA: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __init__(self, noise: float = 1.0):
         self.noise = noise
@@ -36,6 +41,12 @@ class Expert(abc.ABC):
             return next(self._plan)
         except StopIteration:
             return self.skills.action()
+
+    @property
+    def perturbable(self) -> bool:
+        """Whether the recorder may perturb the base after the last action (`Skills.perturbable`)."""
+        assert self.skills is not None, "call reset(env) first"
+        return self.skills.perturbable
 
     @abc.abstractmethod
     def plan(self, skills: Skills) -> Iterator[np.ndarray]:

@@ -49,6 +49,26 @@ class Skills:
         self.grippers = targets[cv.DOF_SLICES["gripper"]].copy()
         self.head = targets[cv.DOF_SLICES["head"]].copy()
         self.base_velocity = np.zeros(3)
+        #: While not None, the base keeps station: each action's base velocity is this law's (`approach`'s
+        #: `hold`), until the next `approach` or `drive`.
+        self._station: Callable[[], np.ndarray] | None = None
+        self._driving = False
+        #: Set by a plan through a phase that needs a steady base (letting go of an object in a tight
+        #: place): the recorder's perturbation then fades out (`perturbable`).
+        self.steady = False
+
+    @property
+    def base_feedback(self) -> bool:
+        """Whether the base command is a feedback law now (an `approach` under way, or keeping station): a
+        perturbed base is then corrected by the next actions (the recorder's DART perturbation applies only
+        then)."""
+        return self._driving or self._station is not None
+
+    @property
+    def perturbable(self) -> bool:
+        """Whether the recorder may perturb the base now: its command is a feedback law and the plan has
+        not asked for a steady base."""
+        return self.base_feedback and not self.steady
 
     # ------------------------------------------------------------------------------------ primitives
     def jitter(self, scale: float | np.ndarray, size: int | None = None) -> np.ndarray | float:
@@ -68,6 +88,8 @@ class Skills:
         for arm, pose in (targets or {}).items():
             delta = pm.delta(self.controller.ee_targets[arm], pose, representation)
             a[cv.EE_ACTION_SLICES[f"ee_{arm}"]] = delta
+        if self._station is not None:
+            self.base_velocity = self._station()
         a[cv.EE_ACTION_SLICES["base"]] = self.base_velocity
         if torso_delta is not None:
             a[cv.EE_ACTION_SLICES["torso"]] = torso_delta
@@ -167,27 +189,39 @@ class Skills:
 
     def approach(
         self, error: Callable[[], np.ndarray], max_speed: float, steps: int, settle: float,
-        accel: float | None = None, during: Iterator[np.ndarray] | None = None,
+        accel: float | None = None, during: Iterator[np.ndarray] | None = None, hold: bool = False,
     ) -> Iterator[np.ndarray]:
         """Drive the base until `error()` (the planar offset (x, y) of where it should be, in the base
         frame, and optionally the heading it should turn by, rad) is within 1 cm (and 0.01 rad):
         velocity 1.5 /s times the offset, clipped to `max_speed` per axis (m/s, rad/s), changing by at
         most `accel` (m/s^2, rad/s^2; None: at once) per second, at most `steps` control steps; then
         stop and wait `settle` seconds. `during`: an arm motion (a skill's generator) run alongside,
-        each of its actions carrying the base velocity of that step; the drive waits for it to end."""
-        for _ in range(steps):
+        each of its actions carrying the base velocity of that step; the drive waits for it to end.
+        `hold`: instead of stopping, keep station there with the same law (no dead band) through the
+        settle and the skills that follow, until the next `approach` or `drive`: the base command then
+        depends on where the base is in every phase, not only while it drives."""
+        def law() -> np.ndarray:
             offset = np.zeros(3)
             e = np.asarray(error(), dtype=np.float64)
             offset[: len(e)] = e
-            if np.linalg.norm(offset[:2]) < 0.01 and abs(offset[2]) < 0.01:
-                break
             velocity = np.clip(1.5 * offset, -max_speed, max_speed)
             if accel is not None:
                 change = accel * cv.CONTROL_DT
                 velocity = np.clip(velocity, self.base_velocity - change, self.base_velocity + change)
-            self.base_velocity = velocity
+            return velocity
+
+        self._station, self._driving = None, True
+        for _ in range(steps):
+            e = np.asarray(error(), dtype=np.float64)
+            if np.linalg.norm(e[:2]) < 0.01 and (len(e) < 3 or abs(e[2]) < 0.01):
+                break
+            self.base_velocity = law()
             yield self._next(during)
-        self.base_velocity = np.zeros(3)
+        self._driving = False
+        if hold:
+            self._station = law
+        else:
+            self.base_velocity = np.zeros(3)
         yield from during or ()
         yield from self.wait(settle)
 
@@ -213,6 +247,7 @@ class Skills:
 
     def drive(self, velocity: np.ndarray, seconds: float) -> Iterator[np.ndarray]:
         """Drive the base at a base-frame velocity (vx, vy, wz) for `seconds`, then stop."""
+        self._station = None
         self.base_velocity = np.asarray(velocity, dtype=np.float64)
         yield from self.wait(seconds)
         self.base_velocity = np.zeros(3)

@@ -130,8 +130,9 @@ class StoreCatFoodExpert(Expert):
 
     Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
     (`approach_bag`), where each hand hovers before it comes in to its seam, by up to 3 cm per axis
-    (`HOVER_JITTER`), the pinch point along the seams, by up to 1 cm, and how far the drive overshoots its
-    spot in front of the cabinet before it comes back, 0-4 cm (`OVERSHOOT`)."""
+    (`HOVER_JITTER`) and the pinch point along the seams, by up to 1 cm. Recorded, the base is perturbed
+    (`DART_SIGMA`) wherever its command is a feedback law: on the drives, and while it keeps station in
+    front of the cabinet as the pouch goes in (`carry_to_cabinet`)."""
 
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
@@ -151,7 +152,7 @@ class StoreCatFoodExpert(Expert):
     HOVER_JITTER = np.array([0.03, 0.03, 0.03])
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
-    OVERSHOOT = 0.02  # how far the drive goes past that spot before it comes back, on average (m; up to 2x)
+    DART_SIGMA = (0.04, 0.04, 0.0)  # the recorder's base perturbation (m/s; `Expert`); the heading is not driven
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
@@ -212,29 +213,29 @@ class StoreCatFoodExpert(Expert):
         the carry begins, the base's speed follows what a state shows: how far the cabinet is and how far
         the pouch has come in.
 
-        It drives past its spot in front of the cabinet by up to 2 * OVERSHOOT and comes back to it
-        (a recovery, as DART's perturbed demonstrations show one): a demonstration that only ever comes
-        in from afar, its speed decaying toward the spot, shows a policy no state past the spot, and the
-        `state` policies crept on past it (runs `state_v17`, `state_v18`: 0.02-0.06 m/s, 12 cm past by
-        the time the pouch went in, pushed against the cabinet's front). The spot itself is fixed, as
-        the scene shows it (run `state_v18`'s demonstrations stopped anywhere within 4 cm of it: from the
-        same state they both stood and drove on, and its policy drove on)."""
+        At the spot 0.62 m in front of the cabinet the base keeps station (`Skills.approach(hold=True)`)
+        while the pouch is lowered and slid in, so its command follows the cabinet's distance in every
+        phase. Demonstrations whose base only ever came in from afar and then stood still, wherever it
+        was, taught `state` policies a weak pull to the spot (0.2-0.5 /s against the expert's 1.5 /s,
+        `benchmarks/policy_sensitivity.py`): they crept on past it and pushed the pouch against the
+        cabinet's front (runs `state_v17` to `state_v21`; drives that overshot and came back labelled
+        one state with both signs). The recorder's perturbation of the base (DART, `DART_SIGMA`) puts
+        the demonstrations off the expert's path, each frame labelled with the expert's correction."""
         bag = s.ctx.pose_in_base(BAG)[0]
         shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
         carry = s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
-        past = self.CABINET_STANDOFF - self.OVERSHOOT - s.jitter(self.OVERSHOOT)
-        yield from self.drive_to_cabinet(s, past, accel=self.DRIVE_ACCEL, during=carry, settle=0.0)
-        yield from self.drive_to_cabinet(s, self.CABINET_STANDOFF)
+        yield from self.drive_to_cabinet(s, self.CABINET_STANDOFF, accel=self.DRIVE_ACCEL, during=carry,
+                                         hold=True)
 
     def drive_to_cabinet(
         self, s: Skills, standoff: float, lateral: float = 0.0, accel: float | None = None,
-        during: Iterator[np.ndarray] | None = None, settle: float = 0.5,
+        during: Iterator[np.ndarray] | None = None, settle: float = 0.5, hold: bool = False,
     ) -> Iterator[np.ndarray]:
         """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the
-        right of its centre line (`accel`, `during`, `settle`: as `Skills.approach`)."""
+        right of its centre line (`accel`, `during`, `settle`, `hold`: as `Skills.approach`)."""
         # the cabinet is seen `lateral` to the left
         yield from s.approach(lambda: s.ctx.in_base(s.ctx.position(CABINET))[:2] - [standoff, lateral],
-                              max_speed=0.4, steps=200, settle=settle, accel=accel, during=during)
+                              max_speed=0.4, steps=200, settle=settle, accel=accel, during=during, hold=hold)
 
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
         cabinet = s.ctx.in_base(s.ctx.position(CABINET))
@@ -249,6 +250,9 @@ class StoreCatFoodExpert(Expert):
         yield from s.move(lowered, speed=0.12, timeout=6.0, settle=(0.02, 0.1))
         inside = {a: t + np.r_[depth, 0.0, 0.0, np.zeros(6)] for a, t in lowered.items()}
         yield from s.move(inside, speed=0.15, timeout=6.0, settle=(0.02, 0.1))
+        # from here on the base stands steady: perturbed, it dragged the pouch set down in the letting-go
+        # jaws, and the door's sweep (its drive not converging) ran out of time
+        s.steady = True
         yield from s.move({a: t + np.r_[0.0, 0.0, -0.02, np.zeros(6)] for a, t in inside.items()}, speed=0.1,
                           timeout=2.0, settle=None)
         yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.5)

@@ -133,6 +133,13 @@ class DuoCoreConfig(PreTrainedConfig):
         object_offsets: bodies of `observation.environment_state` (by name: its `<body>_x/_y/_z` entries)
             whose positions relative to each observed hand are one more condition token, with its own
             modality embedding (`object_offsets.py`); needs the object state and the Astribot state.
+        base_loss_weight: the weight of the base command's squared error (the Astribot actions' first three
+            entries, vx, vy, wz) against the other entries' 1, the weights scaled to average 1. A base
+            velocity's error integrates into where the robot stands, and its corrections are small beside
+            the drive's speed: on StoreCatFood's DART demonstrations (its own training frames at the
+            cabinet, `benchmarks/base_feedback_fit.py`) the policy's base command followed the cabinet's
+            distance with a gain of 0.58 /s unweighted (run `state_v22`) and 0.99 /s weighted 10x
+            (`state_v23`), where the labels' is 1.5 /s.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -167,6 +174,7 @@ class DuoCoreConfig(PreTrainedConfig):
     relative_ee: bool | None = None
     hand_noise: float = 0.0
     object_offsets: list[str] = field(default_factory=list)
+    base_loss_weight: float = 1.0
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -229,6 +237,8 @@ class DuoCoreConfig(PreTrainedConfig):
             raise ValueError(f"hand_noise must be >= 0 (metres), got {self.hand_noise}")
         if self.hand_noise and not self.relative_ee:
             raise ValueError("hand_noise displaces the hands that relative_ee anchors its targets on: set relative_ee")
+        if not self.base_loss_weight > 0:
+            raise ValueError(f"base_loss_weight must be > 0, got {self.base_loss_weight}")
         if self.n_obs_steps != 1:
             raise ValueError("DuoCore-WB conditions on the current observation only: n_obs_steps must be 1")
         if not 1 <= self.n_action_steps <= self.chunk_size:

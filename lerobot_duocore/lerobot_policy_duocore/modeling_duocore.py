@@ -16,6 +16,8 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_STATE
 from torch import Tensor, nn
 
+from astribot_gym.conventions import EE_ACTION_NAMES, JOINT_ACTION_NAMES
+
 from lerobot_policy_duocore.action_targets import ActionTargets
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
@@ -118,16 +120,24 @@ class DuoCoreModel(nn.Module):
         )
         self.train_scheduler = DDPMScheduler(**schedule)
         self.sampler = (DDIMScheduler if config.inference_scheduler == "DDIM" else DDPMScheduler)(**schedule)
+        weights = torch.ones(self.action_dim)
+        if config.base_loss_weight != 1.0:
+            if self.action_dim not in (len(EE_ACTION_NAMES), len(JOINT_ACTION_NAMES)):
+                raise ValueError(f"base_loss_weight weighs the Astribot base command; this action has "
+                                 f"{self.action_dim} entries, not {len(EE_ACTION_NAMES)} or {len(JOINT_ACTION_NAMES)}")
+            weights[:3] = config.base_loss_weight
+        self.register_buffer("loss_weights", weights / weights.mean(), persistent=False)
 
     def loss(self, batch: dict[str, Tensor], target: Tensor, is_pad: Tensor | None) -> Tensor:
         """Denoising MSE on a (B, T, A) normalized target chunk: against the added noise
-        (`prediction_type="epsilon"`) or the clean chunk ("sample")."""
+        (`prediction_type="epsilon"`) or the clean chunk ("sample"), each action entry's squared error
+        weighted by `loss_weights` (`base_loss_weight`)."""
         memory = self.denoiser.memory(self.encoder(batch))
         noise = torch.randn_like(target)
         steps = torch.randint(0, self.config.num_train_timesteps, (target.shape[0],), device=target.device)
         noisy = self.train_scheduler.add_noise(target, noise, steps)
         goal = noise if self.config.prediction_type == "epsilon" else target
-        error = F.mse_loss(self.denoiser(noisy, steps, memory), goal, reduction="none")
+        error = F.mse_loss(self.denoiser(noisy, steps, memory), goal, reduction="none") * self.loss_weights
         if is_pad is None:
             return error.mean()
         keep = (~is_pad)[..., None].expand_as(error)

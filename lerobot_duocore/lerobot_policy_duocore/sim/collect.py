@@ -7,12 +7,15 @@ flight; --resume continues an existing dataset to the requested count with fresh
 
 Expert diversity: every episode has its own seed, which randomizes the scene and the robot's start
 (see each task's docstring) and the expert's controlled noise (grasp points, timings; --noise scales
-it, 0 disables it).
+it, 0 disables it). DART: while the expert's base command is a feedback law, the executed base velocity
+is perturbed by a smooth random signal (--dart, default the task expert's `DART_SIGMA`) and the frames are
+labelled with the expert's own command, so the demonstrations show it correcting from off its path.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import multiprocessing
 import os
 from collections import deque
@@ -44,6 +47,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                         help=f"seed of the first episode (demonstration seeds lie below {EVALUATION_SEED_START}, "
                              "the first evaluation seed of astribot-bench)")
     parser.add_argument("--noise", type=float, default=1.0, help="scale of the expert's controlled noise")
+    parser.add_argument("--dart", type=float, nargs=3, default=None, metavar=("VX", "VY", "WZ"),
+                        help="std of the perturbation of the executed base velocity (m/s, m/s, rad/s; 0 0 0 "
+                             "disables it; default: the task expert's DART_SIGMA)")
     parser.add_argument("--resume", action="store_true", help="add to an existing dataset up to --episodes")
     parser.add_argument("--keep-failures", action="store_true", help="keep unsuccessful episodes too")
     args = parser.parse_args(argv)
@@ -55,6 +61,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         parser.error("--resolution must be at least 16")
     if args.workers < 1:
         parser.error("--workers must be at least 1")
+    if args.dart is not None and not all(math.isfinite(x) and x >= 0 for x in args.dart):
+        parser.error(f"--dart takes three finite non-negative standard deviations, got {args.dart}")
     try:
         check_collection_seeds(args.seed, args.episodes)
     except ValueError as error:
@@ -83,7 +91,8 @@ def collect(args: argparse.Namespace) -> dict[str, int]:
             # never more episodes in flight than are still needed (if they all succeed)
             while len(pending) < min(2 * args.workers, args.episodes - done - kept):
                 check_collection_seeds(next_seed, 1)  # (failed episodes use up seeds too)
-                pending.append(pool.submit(record_episode, args.task, next_seed, size, noise=args.noise))
+                pending.append(pool.submit(record_episode, args.task, next_seed, size, noise=args.noise,
+                                           dart=args.dart))
                 next_seed += 1
             record = pending.popleft().result()
             if record.success or args.keep_failures:

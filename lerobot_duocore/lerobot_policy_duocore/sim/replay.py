@@ -1,8 +1,9 @@
 """`astribot-replay`: re-execute recorded actions from each episode's seed and check the demonstrations.
 
 For every episode it rebuilds the initial state from `episode_seed`, executes the recorded actions of
-one representation (the EE mode for `ee_*`, the joint mode for `joint`), holds still for up to 2 s
-for an event under way at the end (a toy in flight), and reports task success,
+one representation (the EE mode for `ee_*`, the joint mode for `joint`) with the base velocity that was
+executed (`executed_base_velocity`: the labels' own unless the recorder perturbed it), holds still for
+up to 2 s for an event under way at the end (a toy in flight), and reports task success,
 per-joint-group tracking error (commanded servo target vs measured position, every step), and a PNG
 like the paper's tracking figure: commanded vs actual for 6 joints, with the error.
 """
@@ -24,7 +25,7 @@ from tqdm import tqdm  # noqa: E402
 
 import astribot_gym  # noqa: E402, F401
 from astribot_gym import conventions as cv  # noqa: E402
-from astribot_gym.recording import ACTION_COLUMNS  # noqa: E402
+from astribot_gym.recording import ACTION_COLUMNS, EXECUTED_BASE  # noqa: E402
 from astribot_gym.tasks import TASKS, get_task  # noqa: E402
 
 #: Joint groups for tracking statistics: name -> indices into DOF_NAMES.
@@ -46,10 +47,13 @@ def task_of(instruction: str) -> str:
 
 
 def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, dict[int, dict]]:
-    """(task name, episode index -> {seed, actions}) from a dataset, without decoding any video."""
+    """(task name, episode index -> {seed, actions}) from a dataset, without decoding any video; the
+    actions' base velocity is the executed one where the dataset records it."""
     dataset = LeRobotDataset(repo_id, root=root)
     column = ACTION_COLUMNS[representation]
-    table = dataset.hf_dataset.select_columns(["episode_index", "frame_index", "episode_seed", "task_index", column])
+    columns = ["episode_index", "frame_index", "episode_seed", "task_index", column]
+    executed = EXECUTED_BASE in dataset.meta.features  # (datasets recorded before it existed: the labels')
+    table = dataset.hf_dataset.select_columns(columns + [EXECUTED_BASE] * executed)
     table = table.with_format("numpy")[:]
     tasks = {task_of(t) for t in dataset.meta.tasks.index}
     if len(tasks) != 1:
@@ -58,7 +62,10 @@ def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, d
     for index in np.unique(table["episode_index"]):
         rows = np.flatnonzero(table["episode_index"] == index)
         rows = rows[np.argsort(table["frame_index"][rows])]
-        episodes[int(index)] = {"seed": int(table["episode_seed"][rows[0]]), "actions": np.stack(table[column][rows])}
+        actions = np.stack(table[column][rows])
+        if executed:
+            actions[:, :3] = np.stack(table[EXECUTED_BASE][rows])
+        episodes[int(index)] = {"seed": int(table["episode_seed"][rows[0]]), "actions": actions}
     return tasks.pop(), episodes
 
 
