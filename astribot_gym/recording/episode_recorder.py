@@ -9,7 +9,6 @@ import numpy as np
 
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
-from astribot_gym.controllers.base_command import clip_base_velocity
 from astribot_gym.recording.base_perturbation import BasePerturbation
 from astribot_gym.recording.schema import ACTION_COLUMNS, EXECUTED_BASE
 
@@ -31,7 +30,8 @@ def actions_of_step(env, targets_before: dict[str, np.ndarray], applied: np.ndar
     """Every representation of the step `env` just executed (env: a TaskEnv in EE mode), and the executed
     base velocity; `applied` is that step's action in the controller's representation (default
     `env.applied_action`), `base_label` the base velocity to label it with (default: the executed one;
-    the expert's own command where the recorder perturbed it).
+    the expert's own command where the recorder perturbed it). Imports no controller: the recorder
+    stays importable without MuJoCo, as the plugin's policy code needs (`tests/test_policy.py`).
 
     The EE columns differ only in the arm blocks: the applied `ee_delta_ego` deltas, the same motion of
     the controller's targets expressed in the base frame, and the targets themselves. The joint column
@@ -41,7 +41,7 @@ def actions_of_step(env, targets_before: dict[str, np.ndarray], applied: np.ndar
     executed_base = applied[:3].copy()
     if base_label is not None:
         applied = applied.copy()
-        applied[:3] = clip_base_velocity(base_label)
+        applied[:3] = base_label  # (the experts command the base within its limits)
     targets_after = env.controller.ee_targets
     out = {EXECUTED_BASE: executed_base.astype(np.float32)}
     for representation in cv.EE_REPRESENTATIONS:
