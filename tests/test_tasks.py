@@ -328,6 +328,40 @@ def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_keeps_station_at_t
     env.close()
 
 
+def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_spare():
+    """A policy copying the insertion comes in a few centimetres off the demonstrations' heights: slid in
+    3.5 cm above the cabinet floor, a `state` policy 3.4 cm low struck the floor's front edge and tipped
+    (run `state_v23`). The expert crosses that edge with the pouch's bottom at least 4 cm above it and
+    lowers it only over the floor, and its hands stay clear of the cabinet top until the pouch is over the
+    floor."""
+    import mujoco
+    from astribot_gym import conventions as cv
+    from astribot_gym.tasks.store_cat_food import BAG, CABINET, StoreCatFoodExpert
+
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
+    u = env.unwrapped
+    m, d, ctx = u.model, u.data, u.ctx
+    floor, top, cabinet = m.geom("cabinet_bottom").id, m.geom("cabinet_top").id, m.body(CABINET).id
+    bag_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body(BAG).id]
+    hands = [m.geom(f"{arm}_hand").id for arm in cv.ARMS]
+    half_depth = m.geom_size[m.geom(BAG).id][0]
+    fromto = np.zeros(6)
+    obs, _ = env.reset(seed=0)
+    expert = StoreCatFoodExpert()
+    expert.reset(env, seed=0)
+    over_edge, hand_room, info = [], [], {"subtasks": {"store": "pending"}}
+    while info["subtasks"]["store"] == "pending":
+        obs, _, terminated, _, info = env.step(expert.act(obs))
+        assert not terminated
+        centre = ctx.position(BAG)[0] - m.body_pos[cabinet][0]
+        if abs(centre) < half_depth and ctx.position(BAG)[2] > 0.2:  # the pouch's bottom spans the edge
+            over_edge.append(min(mujoco.mj_geomDistance(m, d, g, floor, 0.2, fromto) for g in bag_geoms))
+            hand_room.append(min(mujoco.mj_geomDistance(m, d, g, top, 0.2, fromto) for g in hands))
+    env.close()
+    assert info["subtasks"]["store"] == "success"
+    assert len(over_edge) > 10 and min(over_edge) >= 0.04
+    assert min(hand_room) >= 0.02
+
 def test_door_open_and_closed(cat_food):
     env = cat_food
     closed = P.JointBelow("door", 0.1)

@@ -47,6 +47,8 @@ from astribot_gym.tasks.spec import Subtask, TaskSpec
 BAG, CABINET, DOOR = "cat_food", "cabinet", "door"
 INTERIOR = "cabinet_interior"
 SEAM_Y, SEAM_Z = 0.095, 0.095  # the seams' centre planes, from the pouch's centre
+BAG_HALF_HEIGHT = 0.07
+CABINET_FLOOR = 0.27  # the cabinet's floor above the ground (m)
 CARRY_POSITION = (0.35, 0.61)  # the pouch's centre while the expert drives it, base frame x, z (m)
 CLOSED = 0.1
 
@@ -65,7 +67,7 @@ def initialize(ctx: TaskContext, rng: np.random.Generator) -> None:
     d.qpos[ctx.robot.qpos_adr[:3]] = [draw["base_x"], draw["base_y"], draw["base_yaw"]]
     adr = m.jnt_qposadr[m.joint(BAG).id]
     yaw = draw["bag_yaw"]
-    d.qpos[adr : adr + 7] = [draw["bag_x"], draw["bag_y"], 0.07, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+    d.qpos[adr : adr + 7] = [draw["bag_x"], draw["bag_y"], BAG_HALF_HEIGHT, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
     # the cabinet is a fixed body: place it through the model (the same for every step of the episode)
     m.body_pos[m.body(CABINET).id] = [draw["cabinet_x"], draw["cabinet_y"], 0.0]
     d.qpos[m.jnt_qposadr[m.joint(DOOR).id]] = draw["door"]
@@ -153,6 +155,10 @@ class StoreCatFoodExpert(Expert):
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
     DART_SIGMA = (0.04, 0.04, 0.0)  # the recorder's base perturbation (m/s; `Expert`); the heading is not driven
+    #: The insertion (`insert`): the pouch's bottom above the cabinet floor as it slides in and where it is
+    #: let go, and how far its centre is inside the front face where it starts down and where it is let go (m).
+    SLIDE_CLEARANCE, RELEASE_CLEARANCE = 0.07, 0.015
+    OVER_LIP, DEPTH = 0.02, 0.10
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
@@ -238,25 +244,37 @@ class StoreCatFoodExpert(Expert):
                               max_speed=0.4, steps=200, settle=settle, accel=accel, during=during, hold=hold)
 
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
+        """Lower the pouch to SLIDE_CLEARANCE above the cabinet floor outside, slide it in level until its
+        centre is OVER_LIP inside the front face, then on down a slope to RELEASE_CLEARANCE, its centre
+        DEPTH inside, let go and draw the hands back out.
+
+        The hands rise toward the wrists (the forearms slope up at about 0.65 m per m), so the deeper the
+        hands, the less room under the cabinet top: slid in level at 3.5 cm, the forearms met the top at
+        full depth, and a `state` policy that came in 3.4 cm low (run `state_v23`) struck the floor's
+        front edge, lifted the pouch into the top with 250 N and tipped. Level and high while the pouch
+        crosses the front edge, low only once it is over the floor, the path keeps 7 cm above the edge
+        and 2 cm below the top."""
         cabinet = s.ctx.in_base(s.ctx.position(CABINET))
-        floor_z = -s.env.model.body("base").pos[2]
+        cabinet_floor = -s.env.model.body("base").pos[2] + CABINET_FLOOR
         bag_p, _ = s.ctx.pose_in_base(BAG)
+
+        def shifted(depth: float, clearance: float) -> dict[str, np.ndarray]:
+            """Every hand moved with the pouch to its centre `depth` inside, its bottom `clearance` up."""
+            shift = [cabinet[0] + depth - bag_p[0], 0.0, cabinet_floor + clearance + BAG_HALF_HEIGHT - bag_p[2]]
+            return {a: t + np.r_[shift, np.zeros(6)] for a, t in targets.items()}
+
         targets = {arm: s.target(arm) for arm in cv.ARMS}
-        # lower the pouch to just above the cabinet floor level, then slide it in, then set it down
-        goal_bottom = floor_z + 0.285
-        down = goal_bottom + 0.07 - bag_p[2]
-        depth = cabinet[0] + 0.10 - bag_p[0]  # its near face 4 cm inside: the forearms stay clear of the top
-        lowered = {a: t + np.r_[0.0, 0.0, down + 0.02, np.zeros(6)] for a, t in targets.items()}
-        yield from s.move(lowered, speed=0.12, timeout=6.0, settle=(0.02, 0.1))
-        inside = {a: t + np.r_[depth, 0.0, 0.0, np.zeros(6)] for a, t in lowered.items()}
-        yield from s.move(inside, speed=0.15, timeout=6.0, settle=(0.02, 0.1))
+        outside = shifted(bag_p[0] - cabinet[0], self.SLIDE_CLEARANCE)
+        yield from s.move(outside, speed=0.12, timeout=6.0, settle=(0.02, 0.1))
+        yield from s.move(shifted(self.OVER_LIP, self.SLIDE_CLEARANCE), speed=0.15, timeout=6.0,
+                          settle=(0.02, 0.1))
         # from here on the base stands steady: perturbed, it dragged the pouch set down in the letting-go
         # jaws, and the door's sweep (its drive not converging) ran out of time
         s.steady = True
-        yield from s.move({a: t + np.r_[0.0, 0.0, -0.02, np.zeros(6)] for a, t in inside.items()}, speed=0.1,
-                          timeout=2.0, settle=None)
+        inside = shifted(self.DEPTH, self.RELEASE_CLEARANCE)
+        yield from s.move(inside, speed=0.1, timeout=3.0, settle=None)
         yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.5)
-        back = {a: t + np.r_[-depth - 0.05, 0.0, 0.05, np.zeros(6)] for a, t in inside.items()}
+        back = shifted(bag_p[0] - cabinet[0] - 0.05, self.RELEASE_CLEARANCE + 0.07)
         yield from s.move(back, speed=0.15, timeout=6.0, settle=(0.03, 0.2))
 
     def close_door(self, s: Skills) -> Iterator[np.ndarray]:
