@@ -200,9 +200,8 @@ class Skills:
         `hold`: instead of stopping, keep station there with the same law (no dead band) through the
         settle and the skills that follow, until the next `approach` or `drive`: the base command then
         depends on where the base is in every phase, not only while it drives."""
-        def law() -> np.ndarray:
+        def law(e: np.ndarray) -> np.ndarray:
             offset = np.zeros(3)
-            e = np.asarray(error(), dtype=np.float64)
             offset[: len(e)] = e
             velocity = np.clip(1.5 * offset, -max_speed, max_speed)
             if accel is not None:
@@ -215,11 +214,11 @@ class Skills:
             e = np.asarray(error(), dtype=np.float64)
             if np.linalg.norm(e[:2]) < 0.01 and (len(e) < 3 or abs(e[2]) < 0.01):
                 break
-            self.base_velocity = law()
+            self.base_velocity = law(e)
             yield self._next(during)
         self._driving = False
         if hold:
-            self._station = law
+            self._station = lambda: law(np.asarray(error(), dtype=np.float64))
         else:
             self.base_velocity = np.zeros(3)
         yield from during or ()
