@@ -4,9 +4,11 @@ A policy's hand targets are never exact. For each displacement (cm, base frame x
 both hands' pinch targets (`StoreCatFoodExpert.pinch_error`; the hover above the seams is not moved), the
 expert runs whole episodes on the demonstrations' seeds; printed per displacement: successes, tipped
 episodes and the lowest required wheel load (`info["min_wheel_load"]`, N; below zero the motion needs a
-wheel to pull on the floor). Writes benchmarks/results/grasp_tolerance.json.
+wheel to pull on the floor). `--closure` closes the grippers with that command instead of 1 (a policy's
+closing command falls a little short). Writes benchmarks/results/grasp_tolerance.json
+(grasp_tolerance_closure_<C>.json for a `--closure` below 1).
 
-    python benchmarks/grasp_tolerance.py [--error 0 0 -1 --error 1 0 0 ...] [--pinch-z 0.095] [--seeds 4] [--workers 2]
+    python benchmarks/grasp_tolerance.py [--error 0 0 -1 --error 1 0 0 ...] [--pinch-z 0.095] [--closure 0.97] [--seeds 4]
 """
 
 from __future__ import annotations
@@ -27,13 +29,15 @@ RESULTS = Path(__file__).resolve().parent / "results" / "grasp_tolerance.json"
 DEFAULT_ERRORS = ((0, 0, 0), (0, 0, -0.5), (0, 0, -1), (0, 0, -1.5), (0, 0, 1), (1, 0, 0), (-1, 0, 0), (0, 1, 0))
 
 
-def run_episode(error_cm: tuple[float, float, float], seed: int, pinch_z: float, grip_seconds: float) -> dict:
-    """One StoreCatFood expert episode, pinching `pinch_z` (m) above the pouch's centre, its pinch targets
-    displaced by `error_cm`."""
+def run_episode(
+    error_cm: tuple[float, float, float], seed: int, pinch_z: float, grip_seconds: float, closure: float,
+) -> dict:
+    """One StoreCatFood expert episode, pinching `pinch_z` (m) above the pouch's centre with the closing
+    command `closure`, its pinch targets displaced by `error_cm`."""
 
     def configure(expert: StoreCatFoodExpert) -> None:
         expert.pinch_error = np.asarray(error_cm) / 100
-        expert.PINCH_Z, expert.GRIP_SECONDS = pinch_z, grip_seconds
+        expert.PINCH_Z, expert.GRIP_SECONDS, expert.closure = pinch_z, grip_seconds, closure
 
     outcome = ExpertRunner(configure).run("StoreCatFood", seed)
     return {"success": outcome.success, "tipped": outcome.tipped, "failure": outcome.failure_reason,
@@ -48,19 +52,26 @@ def main() -> None:
                         help="where the jaws close, m above the pouch's centre (default: the expert's)")
     parser.add_argument("--grip-seconds", type=float, default=StoreCatFoodExpert.GRIP_SECONDS,
                         help="the jaws' closing time before the pinch is checked (default: the expert's)")
+    parser.add_argument("--closure", type=float, default=1.0, help="the closing command (default: 1, closed)")
     parser.add_argument("--seeds", type=int, default=4, help="demonstration seeds 0..N-1")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--output", type=Path, default=RESULTS)
+    parser.add_argument("--output", type=Path, default=None, help=f"(default: {RESULTS})")
     args = parser.parse_args()
+    if not 0.0 <= args.closure <= 1.0:
+        parser.error(f"--closure must be within [0, 1] (0 open, 1 closed), got {args.closure}")
+    if args.output is None:
+        args.output = RESULTS if args.closure == 1.0 else RESULTS.with_name(
+            f"{RESULTS.stem}_closure_{args.closure:g}.json")
     errors = [tuple(e) for e in args.error] if args.error else [tuple(map(float, e)) for e in DEFAULT_ERRORS]
     start = time.perf_counter()
-    jobs = [(error, seed, args.pinch_z, args.grip_seconds) for error in errors for seed in range(args.seeds)]
+    jobs = [(error, seed, args.pinch_z, args.grip_seconds, args.closure)
+            for error in errors for seed in range(args.seeds)]
     results: dict[tuple, list[dict]] = {error: [] for error in errors}
     for (error, *_), result in ProcessBackend(args.workers).run(run_episode, jobs):
         results[error].append(result)
     rows = []
     print(f"StoreCatFood expert, pinch {100 * args.pinch_z:.1f} cm above the pouch's centre, "
-          f"jaws closing for {args.grip_seconds} s, seeds 0-{args.seeds - 1}")
+          f"jaws closing to {args.closure} for {args.grip_seconds} s, seeds 0-{args.seeds - 1}")
     print(f"{'displacement (cm)':<20}{'success':>9}{'tipped':>8}{'lowest wheel load (N)':>24}  failures")
     for error, episodes in results.items():
         row = {"error_cm": list(error), "episodes": len(episodes),
@@ -70,7 +81,8 @@ def main() -> None:
         rows.append(row)
         print(f"{str(error):<20}{row['success']:>5}/{len(episodes):<3}{row['tipped']:>8}{row['min_wheel_load']:>24.0f}"
               f"  {row['failures'] or ''}")
-    payload = {"pinch_z_m": args.pinch_z, "grip_seconds": args.grip_seconds, "seeds": args.seeds,
+    payload = {"pinch_z_m": args.pinch_z, "grip_seconds": args.grip_seconds, "closure": args.closure,
+               "seeds": args.seeds,
                "run_seconds": round(time.perf_counter() - start, 1), "rows": rows}
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(payload, indent=2) + "\n")

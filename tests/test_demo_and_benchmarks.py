@@ -76,6 +76,13 @@ def test_policy_sensitivity_benchmark_on_the_shipped_checkpoint(tiny_dataset, tm
     assert bad.returncode != 0 and "['toy_height'] are in neither input" in bad.stderr
 
 
+def test_grasp_tolerance_refuses_a_closure_outside_0_to_1(tmp_path):
+    run = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "grasp_tolerance.py"), "--closure", "1.5",
+                          "--output", str(tmp_path / "g.json")], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "--closure must be within [0, 1]" in run.stderr, run.stderr[-500:]
+    assert not (tmp_path / "g.json").exists()
+
+
 def test_base_feedback_fit_names_what_it_cannot_fit(tiny_dataset, tmp_path):
     """The fit needs perturbed frames near the setpoint of a named environment-state entry: the ThrowToy
     demonstrations (no base perturbation) and an unknown entry are refused by name."""

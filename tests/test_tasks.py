@@ -335,6 +335,7 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     lowers it only over the floor, and its hands stay clear of the cabinet top until the pouch is over the
     floor."""
     import mujoco
+
     from astribot_gym import conventions as cv
     from astribot_gym.tasks.store_cat_food import BAG, CABINET, StoreCatFoodExpert
 
@@ -361,6 +362,7 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     assert info["subtasks"]["store"] == "success"
     assert len(over_edge) > 10 and min(over_edge) >= 0.04
     assert min(hand_room) >= 0.02
+
 
 def test_door_open_and_closed(cat_food):
     env = cat_food

@@ -67,7 +67,8 @@ def initialize(ctx: TaskContext, rng: np.random.Generator) -> None:
     d.qpos[ctx.robot.qpos_adr[:3]] = [draw["base_x"], draw["base_y"], draw["base_yaw"]]
     adr = m.jnt_qposadr[m.joint(BAG).id]
     yaw = draw["bag_yaw"]
-    d.qpos[adr : adr + 7] = [draw["bag_x"], draw["bag_y"], BAG_HALF_HEIGHT, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+    d.qpos[adr : adr + 7] = [draw["bag_x"], draw["bag_y"], BAG_HALF_HEIGHT,
+                             np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
     # the cabinet is a fixed body: place it through the model (the same for every step of the episode)
     m.body_pos[m.body(CABINET).id] = [draw["cabinet_x"], draw["cabinet_y"], 0.0]
     d.qpos[m.jnt_qposadr[m.joint(DOOR).id]] = draw["door"]
@@ -139,6 +140,8 @@ class StoreCatFoodExpert(Expert):
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
     pinch_error = np.zeros(3)
+    #: The closing command (1 closed): how far short of 1 a policy's may fall (`grasp_tolerance.py --closure`).
+    closure = 1.0
 
     PITCH = 0.6  # gripper approach below horizontal (rad)
     #: Where the jaws close on the 5 cm tall seams, above the pouch's centre (m): 1.5 cm above the seams' middle.
@@ -155,8 +158,8 @@ class StoreCatFoodExpert(Expert):
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
     DART_SIGMA = (0.04, 0.04, 0.0)  # the recorder's base perturbation (m/s; `Expert`); the heading is not driven
-    #: The insertion (`insert`): the pouch's bottom above the cabinet floor as it slides in and where it is
-    #: let go, and how far its centre is inside the front face where it starts down and where it is let go (m).
+    #: The insertion (`insert`, m): the pouch's bottom above the cabinet floor as it slides in and where
+    #: it is let go; how far its centre is inside the front face where it starts down and where let go.
     SLIDE_CLEARANCE, RELEASE_CLEARANCE = 0.07, 0.015
     OVER_LIP, DEPTH = 0.02, 0.10
 
@@ -184,7 +187,7 @@ class StoreCatFoodExpert(Expert):
             for pose in pinch.values():
                 pose[:3] += self.pinch_error
             yield from s.move(pinch, speed=0.2, timeout=4.0, settle=(0.005, 0.05))
-            yield from s.grip({"left": 1.0, "right": 1.0}, seconds=self.GRIP_SECONDS)
+            yield from s.grip({"left": self.closure, "right": self.closure}, seconds=self.GRIP_SECONDS)
             if all(s.ctx.pads_touching(BAG, arm) == 2 for arm in cv.ARMS):
                 break
             yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.3)
@@ -252,18 +255,19 @@ class StoreCatFoodExpert(Expert):
         hands, the less room under the cabinet top: slid in level at 3.5 cm, the forearms met the top at
         full depth, and a `state` policy that came in 3.4 cm low (run `state_v23`) struck the floor's
         front edge, lifted the pouch into the top with 250 N and tipped. Level and high while the pouch
-        crosses the front edge, low only once it is over the floor, the path keeps 7 cm above the edge
-        and 2 cm below the top."""
+        crosses the front edge, low only once it is over the floor, the pouch crosses the edge at least
+        4 cm above it and the hands stay 2 cm below the top (`tests/test_tasks.py`)."""
         cabinet = s.ctx.in_base(s.ctx.position(CABINET))
         cabinet_floor = -s.env.model.body("base").pos[2] + CABINET_FLOOR
         bag_p, _ = s.ctx.pose_in_base(BAG)
+        targets = {arm: s.target(arm) for arm in cv.ARMS}
 
         def shifted(depth: float, clearance: float) -> dict[str, np.ndarray]:
             """Every hand moved with the pouch to its centre `depth` inside, its bottom `clearance` up."""
-            shift = [cabinet[0] + depth - bag_p[0], 0.0, cabinet_floor + clearance + BAG_HALF_HEIGHT - bag_p[2]]
+            bottom = bag_p[2] - BAG_HALF_HEIGHT
+            shift = [cabinet[0] + depth - bag_p[0], 0.0, cabinet_floor + clearance - bottom]
             return {a: t + np.r_[shift, np.zeros(6)] for a, t in targets.items()}
 
-        targets = {arm: s.target(arm) for arm in cv.ARMS}
         outside = shifted(bag_p[0] - cabinet[0], self.SLIDE_CLEARANCE)
         yield from s.move(outside, speed=0.12, timeout=6.0, settle=(0.02, 0.1))
         yield from s.move(shifted(self.OVER_LIP, self.SLIDE_CLEARANCE), speed=0.15, timeout=6.0,
