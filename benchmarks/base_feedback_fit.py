@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from astribot_gym import conventions as cv
 from astribot_gym.recording import EXECUTED_BASE
 from lerobot_policy_duocore.action_targets import read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
@@ -57,7 +58,8 @@ def main() -> None:
         raise SystemExit(f"{args.entry!r} is not an entry of {args.dataset}'s {ENV} (names: {names})")
     data = read_columns(args.dataset, [STATE, ENV, "episode_index", "action", EXECUTED_BASE])
     entry = data[ENV][:, names.index(args.entry)] - args.setpoint
-    perturbed = np.abs(data[EXECUTED_BASE] - data["action"][:, :3]).max(axis=1) > 1e-6
+    label_base = data["action"][:, cv.EE_ACTION_SLICES["base"]]
+    perturbed = np.abs(data[EXECUTED_BASE] - label_base).max(axis=1) > 1e-6
     chosen = (data["episode_index"] < args.episodes) & perturbed & (np.abs(entry) < args.window)
     frames = np.flatnonzero(chosen)[:: args.stride]
     if len(frames) < 3:

@@ -38,10 +38,11 @@ def actions_of_step(env, targets_before: dict[str, np.ndarray], applied: np.ndar
     is the base velocity plus the servo targets the step ended at.
     """
     applied = env.applied_action if applied is None else applied
-    executed_base = applied[:3].copy()
+    base = cv.EE_ACTION_SLICES["base"]
+    executed_base = applied[base].copy()
     if base_label is not None:
         applied = applied.copy()
-        applied[:3] = base_label  # (the experts command the base within its limits)
+        applied[base] = base_label  # (the experts command the base within its limits)
     targets_after = env.controller.ee_targets
     out = {EXECUTED_BASE: executed_base.astype(np.float32)}
     for representation in cv.EE_REPRESENTATIONS:
@@ -90,7 +91,8 @@ def record_episode(
             action = expert.act(obs)
             executed = action if perturb is None else perturb(action, expert.perturbable)
             obs, _, terminated, truncated, info = env.step(executed)
-            frame.update(actions_of_step(u, before, base_label=None if perturb is None else action[:3]))
+            label = None if perturb is None else action[cv.EE_ACTION_SLICES["base"]]
+            frame.update(actions_of_step(u, before, base_label=label))
             record.frames.append(frame)
             if terminated or truncated:
                 break

@@ -59,7 +59,7 @@ def dataset_features(
     for representation, column in ACTION_COLUMNS.items():
         names = cv.JOINT_ACTION_NAMES if representation == "joint" else cv.EE_ACTION_NAMES
         features[column] = {"dtype": "float32", "shape": (len(names),), "names": list(names)}
-    features[EXECUTED_BASE] = {"dtype": "float32", "shape": (3,), "names": list(cv.EE_ACTION_NAMES[:3])}
+    features[EXECUTED_BASE] = {"dtype": "float32", "shape": (3,), "names": list(cv.BASE_VELOCITY_NAMES)}
     features["subtask_index"] = {"dtype": "int64", "shape": (1,), "names": None}
     features["episode_seed"] = {"dtype": "int64", "shape": (1,), "names": None}
     return features

@@ -16,7 +16,9 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_STATE
 from torch import Tensor, nn
 
-from astribot_gym.conventions import EE_ACTION_NAMES, JOINT_ACTION_NAMES
+from astribot_gym.conventions import (
+    EE_ACTION_NAMES, EE_ACTION_SLICES, JOINT_ACTION_NAMES, JOINT_ACTION_SLICES,
+)
 
 from lerobot_policy_duocore.action_targets import ActionTargets
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
@@ -125,7 +127,8 @@ class DuoCoreModel(nn.Module):
             if self.action_dim not in (len(EE_ACTION_NAMES), len(JOINT_ACTION_NAMES)):
                 raise ValueError(f"base_loss_weight weighs the Astribot base command; this action has "
                                  f"{self.action_dim} entries, not {len(EE_ACTION_NAMES)} or {len(JOINT_ACTION_NAMES)}")
-            weights[:3] = config.base_loss_weight
+            slices = EE_ACTION_SLICES if self.action_dim == len(EE_ACTION_NAMES) else JOINT_ACTION_SLICES
+            weights[slices["base"]] = config.base_loss_weight
         self.register_buffer("loss_weights", weights / weights.mean(), persistent=False)
 
     def loss(self, batch: dict[str, Tensor], target: Tensor, is_pad: Tensor | None) -> Tensor:

@@ -52,6 +52,7 @@ def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, d
     dataset = LeRobotDataset(repo_id, root=root)
     column = ACTION_COLUMNS[representation]
     columns = ["episode_index", "frame_index", "episode_seed", "task_index", column]
+    base = (cv.JOINT_ACTION_SLICES if representation == "joint" else cv.EE_ACTION_SLICES)["base"]
     executed = EXECUTED_BASE in dataset.meta.features  # (datasets recorded before it existed: the labels')
     table = dataset.hf_dataset.select_columns(columns + [EXECUTED_BASE] * executed)
     table = table.with_format("numpy")[:]
@@ -64,7 +65,7 @@ def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, d
         rows = rows[np.argsort(table["frame_index"][rows])]
         actions = np.stack(table[column][rows])
         if executed:
-            actions[:, :3] = np.stack(table[EXECUTED_BASE][rows])
+            actions[:, base] = np.stack(table[EXECUTED_BASE][rows])
         episodes[int(index)] = {"seed": int(table["episode_seed"][rows[0]]), "actions": actions}
     return tasks.pop(), episodes
 
