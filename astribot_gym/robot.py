@@ -46,7 +46,7 @@ class S1:
     """Index maps from the project's DoF names into `model` (which must contain s1.xml once).
 
     Gripper DoF are reported as closure in [0, 1] (0 open, 1 closed): the finger tendon length divided by
-    the finger stroke.
+    the finger stroke. A closing command c aims the gripper servo at c x `gripper_reach` of the stroke.
     """
 
     def __init__(self, model: mujoco.MjModel):
@@ -77,6 +77,11 @@ class S1:
         finger = model.joint("gripper_left_l")
         #: Travel of each finger from open to closed (m).
         self.finger_stroke = float(finger.range[1] - finger.range[0])
+        gripper = model.actuator("gripper_left")
+        #: The fraction of the stroke the gripper servo aims at per unit of command (gain / (kp stroke)):
+        #: above 1 it aims past the fingers' stop, so a command short of 1 still squeezes a thin object
+        #: and free fingers close fully from 1 / reach on.
+        self.gripper_reach = float(gripper.gainprm[0] / (-gripper.biasprm[1] * self.finger_stroke))
         self.base_body_id = model.body("base").id
         self.ee_site_ids = {arm: model.site(f"ee_{arm}").id for arm in cv.ARMS}
         self._ee_sites = np.array([self.ee_site_ids[arm] for arm in cv.ARMS])

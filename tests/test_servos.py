@@ -72,7 +72,8 @@ def test_gripper_servo_settles_without_chattering(model, data, robot, closure):
         positions.append(data.qpos[finger])
         forces.append(data.actuator_force[model.actuator("gripper_left").id])
     assert np.ptp(positions) < 1e-4 and np.ptp(forces) < 1.0
-    assert robot.gripper_closure(data) == pytest.approx([closure, closure], abs=0.01)
+    reached = min(closure * robot.gripper_reach, 1.0)  # (aimed past the stroke, held at the stop)
+    assert robot.gripper_closure(data) == pytest.approx([reached, reached], abs=0.01)
 
 
 def _jaw_gap(model, data) -> float:

@@ -289,6 +289,24 @@ def test_cat_food_pinch_tolerates_a_target_off_by_one_and_a_half_centimetres(err
     assert lifted
 
 
+def test_cat_food_is_stored_with_a_closing_command_short_of_one():
+    """A learned policy closes with 0.93-0.99, not 1: the gripper servo, aimed past the stroke against a
+    stiff stop, still squeezes the 8 mm seams at 0.9 and the expert stores the pouch. Aimed at the stroke
+    itself it squeezed nothing below 0.956, and with 0.97 the pouch slipped out after the lift."""
+    from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
+
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
+    obs, info = env.reset(seed=1)
+    expert = StoreCatFoodExpert()
+    expert.closure = 0.9
+    expert.reset(env, seed=1)
+    terminated = truncated = False
+    while not (terminated or truncated or info["subtasks"]["store"] == "success"):
+        obs, _, terminated, truncated, info = env.step(expert.act(obs))
+    env.close()
+    assert info["subtasks"]["store"] == "success"
+
+
 def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_keeps_station_at_the_cabinet():
     """The demonstrations must never hold the pouch at the chest with the base at rest and the cabinet still
     far: from such a state the expert once both stood (until its carry's targets arrived) and drove, and the

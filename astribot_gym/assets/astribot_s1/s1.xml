@@ -23,8 +23,12 @@
   ctrl ranges are the joint velocity limits of the fact table, so servo targets never move faster than the
   real joints can. kv gives a damping ratio of about 1 for each joint's own inertia in the ready posture
   (MuJoCo's dampratio would use the much smaller inertia of a joint whose neighbours are free). Gripper
-  act is the closure target (0 = open, 1 = closed), ctrl its rate (<= 15 /s), and one
-  actuator drives both fingers through a tendon and an equality; its kv (100 N s/m, damping ratio about 1.2
+  act is the closure command (0 = open, 1 = closed), ctrl its rate (<= 15 /s), and one
+  actuator drives both fingers through a tendon and an equality. Like a current-limited gripper motor, its
+  servo aims 10 % past the stroke (target c x 1.1 x 45.5 mm; gain 500.5 = 1.1 x 45.5 mm x kp) against the
+  fingers' stiff stop (solreflimit 4 ms: 0.4 mm under 42 N), so a closing command short of 1 still
+  squeezes: on StoreCatFood's 8 mm seams (jaws stopped at 95.6 % of the stroke) 65 N at c = 1 and
+  30 N at 0.93, where a servo aimed at the stroke itself gave 20 N and 0 below 0.956. Its kv (100 N s/m, damping ratio about 1.2
   on the fingers' 0.19 kg) keeps dt kv / m below 2, so the servo is stable even where its force is clipped
   (with kv 300 the clipped damping, no longer implicit, flipped the force between +-140 N every step). Gravity is compensated through the
   actuators (gravcomp + actuatorgravcomp), so it counts against the effort limits.
@@ -99,7 +103,7 @@
         <intvelocity kp="1000" kv="11" forcerange="-20 20" ctrlrange="-5 5" inheritrange="1"/>
       </default>
       <default class="finger">
-        <joint type="slide" range="0 0.0455" armature="0.01" damping="2"/>
+        <joint type="slide" range="0 0.0455" armature="0.01" damping="2" solreflimit="0.004 1"/>
       </default>
     </default>
   </default>
@@ -407,10 +411,10 @@
     <intvelocity name="arm_right_6" class="wrist" joint="arm_right_6"/>
     <intvelocity name="arm_right_7" class="wrist" joint="arm_right_7"/>
     <general name="gripper_left" class="s1" tendon="gripper_left" dyntype="integrator" ctrlrange="-15 15"
-             actlimited="true" actrange="0 1" forcerange="-140 140" gainprm="455" biastype="affine"
+             actlimited="true" actrange="0 1" forcerange="-140 140" gainprm="500.5" biastype="affine"
              biasprm="0 -10000 -100"/>
     <general name="gripper_right" class="s1" tendon="gripper_right" dyntype="integrator" ctrlrange="-15 15"
-             actlimited="true" actrange="0 1" forcerange="-140 140" gainprm="455" biastype="affine"
+             actlimited="true" actrange="0 1" forcerange="-140 140" gainprm="500.5" biastype="affine"
              biasprm="0 -10000 -100"/>
   </actuator>
 
