@@ -1,6 +1,6 @@
 """Does a trained policy's base command follow the demonstrations' feedback law on its own training frames?
 
-DART demonstrations (`astribot-collect`, `executed_base_velocity`) label each perturbed frame with the
+DART demonstrations (`astribot-collect`, `executed_action`) label each perturbed frame with the
 expert's correction, for StoreCatFood 1.5 /s times the cabinet's offset from the spot the base keeps
 (`Skills.approach(hold=True)`). On every perturbed frame of the first `--episodes` episodes whose
 environment-state entry `--entry` lies within `--window` of `--setpoint`, the policy's chunk is sampled
@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 from astribot_gym import conventions as cv
-from astribot_gym.recording import EXECUTED_BASE
+from astribot_gym.recording import EXECUTED
 from lerobot_policy_duocore.action_targets import read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
 
@@ -51,15 +51,15 @@ def main() -> None:
     args = parser.parse_args()
 
     features = json.loads((args.dataset / "meta" / "info.json").read_text())["features"]
-    if EXECUTED_BASE not in features:
-        raise SystemExit(f"{args.dataset} records no {EXECUTED_BASE}: it was collected before DART existed")
+    if EXECUTED not in features:
+        raise SystemExit(f"{args.dataset} records no {EXECUTED}: it predates that column")
     names = features.get(ENV, {}).get("names") or []
     if args.entry not in names:
         raise SystemExit(f"{args.entry!r} is not an entry of {args.dataset}'s {ENV} (names: {names})")
-    data = read_columns(args.dataset, [STATE, ENV, "episode_index", "action", EXECUTED_BASE])
+    data = read_columns(args.dataset, [STATE, ENV, "episode_index", "action", EXECUTED])
     entry = data[ENV][:, names.index(args.entry)] - args.setpoint
-    label_base = data["action"][:, cv.EE_ACTION_SLICES["base"]]
-    perturbed = np.abs(data[EXECUTED_BASE] - label_base).max(axis=1) > 1e-6
+    base = cv.EE_ACTION_SLICES["base"]
+    perturbed = np.abs(data[EXECUTED][:, base] - data["action"][:, base]).max(axis=1) > 1e-6
     chosen = (data["episode_index"] < args.episodes) & perturbed & (np.abs(entry) < args.window)
     frames = np.flatnonzero(chosen)[:: args.stride]
     if len(frames) < 3:

@@ -1,5 +1,5 @@
-"""DART demonstrations: the recorder perturbs the executed base, labels the expert's correction, and the
-dataset keeps what was executed so an episode replays."""
+"""DART demonstrations: the recorder perturbs the executed base and hands, labels the expert's correction,
+and the dataset keeps what was executed so an episode replays."""
 
 from __future__ import annotations
 
@@ -8,32 +8,59 @@ import pytest
 from conftest import require
 
 from astribot_gym import conventions as cv
-from astribot_gym.recording import EXECUTED_BASE, BasePerturbation, record_episode
+from astribot_gym import pose_math as pm
+from astribot_gym.recording import EXECUTED, Perturbation, perturbed, record_episode
 from astribot_gym.tasks import get_task
 from astribot_gym.tasks.environment_state import state_names
 from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
 
 
 def test_perturbation_is_smooth_gated_and_of_the_given_size():
-    perturb = BasePerturbation((0.04, 0.02, 0.0), np.random.default_rng(0), horizon=200.0)
-    hold = np.zeros(29)
-    assert np.array_equal(perturb(hold, active=False), hold)  # nothing while the expert's base is open loop
-    executed = np.stack([perturb(hold, active=True)[:3] for _ in range(round(200.0 / cv.CONTROL_DT))])
+    perturb = Perturbation((0.04, 0.02, 0.0), np.random.default_rng(0), horizon=200.0)
+    assert np.array_equal(perturb(active=False), np.zeros(3))  # nothing while the expert does not correct it
+    executed = np.stack([perturb(active=True) for _ in range(round(200.0 / cv.CONTROL_DT))])
     steady = executed[round(1.0 / cv.CONTROL_DT):]
     np.testing.assert_allclose(steady[:, :2].std(axis=0), [0.04, 0.02], rtol=0.35)
     assert np.all(executed[:, 2] == 0.0)  # (no heading perturbation asked for)
     acceleration = np.abs(np.diff(executed[:, :2], axis=0)).max() / cv.CONTROL_DT
     assert acceleration < 1.0  # well below the base's 2 m/s^2 command ramp: no jolt
-    fading = [perturb(hold, active=False)[:2] for _ in range(round(0.6 / cv.CONTROL_DT))]
+    fading = [perturb(active=False)[:2] for _ in range(round(0.6 / cv.CONTROL_DT))]
     assert np.all(fading[-1] == 0.0) and np.abs(fading[0]).max() > 0.0  # fades out over `ramp`, not at once
     with pytest.raises(ValueError, match="sigma"):
-        BasePerturbation((0.04, -0.01, 0.0), np.random.default_rng(0), horizon=10.0)
+        Perturbation((0.04, -0.01, 0.0), np.random.default_rng(0), horizon=10.0)
+
+
+@pytest.mark.parametrize("representation", cv.EE_REPRESENTATIONS)
+def test_a_hand_perturbation_moves_both_targets_together_in_the_base_frame(representation):
+    """A held object is moved, not pulled apart: both hands' targets shift by one base-frame translation,
+    their orientations and every other command as the expert's."""
+    rng = np.random.default_rng(3)
+    targets = {arm: pm.pose_to_vector(rng.normal(size=3), pm.rot6d_to_matrix(rng.normal(size=6)))
+               for arm in cv.ARMS}
+    action = np.zeros(29)
+    for arm in cv.ARMS:
+        goal = pm.pose_to_vector(targets[arm][:3] + rng.normal(0, 0.02, 3),
+                                 pm.rot6d_to_matrix(rng.normal(size=6)))
+        action[cv.EE_ACTION_SLICES[f"ee_{arm}"]] = pm.delta(targets[arm], goal, representation)
+    action[cv.EE_ACTION_SLICES["gripper"]] = 0.7
+    velocity = np.array([0.1, -0.2, 0.05])
+    executed = perturbed(action, targets, representation, base_velocity=np.array([0.01, 0.0, 0.02]),
+                         hand_velocity=velocity)
+    for arm in cv.ARMS:
+        block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+        moved, planned = (pm.apply(targets[arm], a[block], representation) for a in (executed, action))
+        np.testing.assert_allclose(moved[:3] - planned[:3], velocity * cv.CONTROL_DT, atol=1e-12)
+        np.testing.assert_allclose(moved[3:], planned[3:], atol=1e-12)
+    np.testing.assert_allclose(executed[:3], [0.01, 0.0, 0.02])
+    rest = np.r_[cv.EE_ACTION_SLICES["torso"], cv.EE_ACTION_SLICES["head"], cv.EE_ACTION_SLICES["gripper"]]
+    np.testing.assert_array_equal(executed[rest], action[rest])
 
 
 @pytest.fixture(scope="module")
 def cat_food_record():
     """One StoreCatFood demonstration recorded with the expert's DART perturbation, no cameras."""
     assert np.any(np.array(StoreCatFoodExpert.DART_SIGMA) > 0)
+    assert np.any(np.array(StoreCatFoodExpert.DART_HAND_SIGMA) > 0)
     return record_episode("StoreCatFood", seed=0, cameras=())
 
 
@@ -41,7 +68,7 @@ def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(ca
     record = cat_food_record
     assert record.success
     cabinet = state_names(get_task("StoreCatFood").environment_state).index("cabinet_x")
-    executed = np.stack([f[EXECUTED_BASE] for f in record.frames])
+    executed = np.stack([f[EXECUTED][:3] for f in record.frames])
     label = np.stack([f["action"][:3] for f in record.frames])
     distance = np.array([f["observation.environment_state"][cabinet] for f in record.frames])
     storing = np.array([f["subtask_index"][0] == 0 for f in record.frames])
@@ -57,7 +84,29 @@ def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(ca
         np.testing.assert_array_equal(np.stack([f[representation][:3] for f in record.frames]), label)
 
 
-def test_a_perturbed_episode_replays_from_its_executed_base(cat_food_record, tmp_path):
+def test_hands_are_perturbed_together_only_while_a_move_heads_for_its_goal(cat_food_record):
+    """From the columns alone: per step, the executed arm motion minus the label's, in the base frame, is
+    one translation for both hands (the pouch is moved, not pulled apart), of the given size, present on
+    the way to the cabinet and absent once the plan asks for steadiness (the release, the door)."""
+    frames = cat_food_record.frames
+    shifts = {}
+    for arm in cv.ARMS:
+        block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+        ego, base_delta, absolute = (np.stack([f[c][block] for f in frames]).astype(np.float64)
+                                     for c in (EXECUTED, "action.ee_delta_base", "action.ee_abs"))
+        # the target before the step: R_before = R_delta^T R_after (ee_delta_base and ee_abs labels)
+        shifts[arm] = np.stack([pm.rot6d_to_matrix(d[3:]).T @ pm.rot6d_to_matrix(a[3:]) @ e[:3] - d[:3]
+                                for e, d, a in zip(ego, base_delta, absolute)])
+    np.testing.assert_allclose(shifts["left"], shifts["right"], atol=2e-5)
+    size = np.linalg.norm(shifts["left"], axis=1) / cv.CONTROL_DT  # m/s
+    perturbed = size > 1e-3
+    storing = np.array([f["subtask_index"][0] == 0 for f in frames])
+    assert 0.05 < perturbed.mean() < 0.6 and not perturbed[~storing].any()
+    assert 0.03 < np.percentile(size[perturbed], 90) < 4 * np.linalg.norm(StoreCatFoodExpert.DART_HAND_SIGMA)
+
+
+@pytest.mark.parametrize("representation", ["ee_delta_ego", "ee_abs"])
+def test_a_perturbed_episode_replays_from_what_was_executed(cat_food_record, tmp_path, representation):
     require("lerobot_policy_duocore")
     from lerobot_policy_duocore.data.episode_writer import EpisodeWriter
     from lerobot_policy_duocore.sim import replay
@@ -67,8 +116,10 @@ def test_a_perturbed_episode_replays_from_its_executed_base(cat_food_record, tmp
     writer = EpisodeWriter("astribot/StoreCatFood", root, (16, 16), cameras=(), environment_state_names=names)
     writer.write(cat_food_record)
     writer.close()
-    task, episodes = replay.load_episodes("astribot/StoreCatFood", root, "ee_delta_ego")
-    actions = episodes[0]["actions"]
-    executed = np.stack([f[EXECUTED_BASE] for f in cat_food_record.frames])
-    np.testing.assert_array_equal(actions[:, :3], executed)
-    assert replay.replay_episode(task, 0, actions, "ee_delta_ego")["success"]
+    task, episodes = replay.load_episodes("astribot/StoreCatFood", root, representation)
+    executed = np.stack([f[EXECUTED] for f in cat_food_record.frames])
+    np.testing.assert_array_equal(episodes[0]["executed"], executed)
+    if representation == "ee_delta_ego":
+        assert not np.allclose(episodes[0]["actions"], executed)  # (the labels are the expert's own)
+    result = replay.replay_episode(task, 0, episodes[0]["actions"], representation, episodes[0]["executed"])
+    assert result["success"]

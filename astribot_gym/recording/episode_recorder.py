@@ -9,8 +9,13 @@ import numpy as np
 
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
-from astribot_gym.recording.base_perturbation import BasePerturbation
-from astribot_gym.recording.schema import ACTION_COLUMNS, EXECUTED_BASE
+from astribot_gym.recording.perturbation import Perturbation, perturbed
+from astribot_gym.recording.schema import ACTION_COLUMNS, EXECUTED
+
+#: The hands' perturbation (`Perturbation`): knots every HAND_PERIOD s, faded in and out over HAND_RAMP s
+#: (a move lets it act only while its targets are more than `skills.REACH_MARGIN` from arrival).
+HAND_PERIOD = 0.5
+HAND_RAMP = 0.2
 
 
 @dataclass
@@ -26,33 +31,43 @@ class EpisodeRecord:
 
 
 def actions_of_step(env, targets_before: dict[str, np.ndarray], applied: np.ndarray | None = None,
-                    base_label: np.ndarray | None = None) -> dict[str, np.ndarray]:
-    """Every representation of the step `env` just executed (env: a TaskEnv in EE mode), and the executed
-    base velocity; `applied` is that step's action in the controller's representation (default
-    `env.applied_action`), `base_label` the base velocity to label it with (default: the executed one;
-    the expert's own command where the recorder perturbed it). Imports no controller: the recorder
-    stays importable without MuJoCo, as the plugin's policy code needs (`tests/test_policy.py`).
+                    label: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """Every representation of the step `env` just executed (env: a TaskEnv in EE mode) and the executed
+    action; `applied` is that step's action in the controller's representation (default
+    `env.applied_action`), `label` the action to label it with (default: the executed one; the expert's
+    own where the recorder perturbed it: its base velocity and arm blocks replace the executed ones).
+    Imports no controller: the recorder stays importable without MuJoCo, as the plugin's policy code
+    needs (`tests/test_policy.py`).
 
-    The EE columns differ only in the arm blocks: the applied `ee_delta_ego` deltas, the same motion of
-    the controller's targets expressed in the base frame, and the targets themselves. The joint column
-    is the base velocity plus the servo targets the step ended at.
+    The EE columns differ only in the arm blocks: the label's `ee_delta_ego` deltas, the same motion of
+    the targets expressed in the base frame, and the targets the label moves to. The joint column is
+    the labelled base velocity plus the servo targets the step ended at.
     """
     applied = env.applied_action if applied is None else applied
-    base = cv.EE_ACTION_SLICES["base"]
-    executed_base = applied[base].copy()
-    if base_label is not None:
-        applied = applied.copy()
-        applied[base] = base_label  # (the experts command the base within its limits)
-    targets_after = env.controller.ee_targets
-    out = {EXECUTED_BASE: executed_base.astype(np.float32)}
-    for representation in cv.EE_REPRESENTATIONS:
-        a = applied.copy()
-        if representation != env.controller.representation:
+    source = env.controller.representation
+    executed_targets = env.controller.ee_targets
+    labelled, label_targets = applied.copy(), executed_targets
+    if label is not None:
+        labelled[cv.EE_ACTION_SLICES["base"]] = label[cv.EE_ACTION_SLICES["base"]]
+        label_targets = {}
+        for arm in cv.ARMS:
+            block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+            labelled[block] = label[block]
+            label_targets[arm] = pm.apply(targets_before[arm], label[block], source)
+
+    def expressed(action: np.ndarray, targets: dict[str, np.ndarray], representation: str) -> np.ndarray:
+        """`action` with its arm blocks as the motion targets_before -> `targets` in `representation`."""
+        a = action.copy()
+        if representation != source:
             for arm in cv.ARMS:
-                delta = pm.delta(targets_before[arm], targets_after[arm], representation)
-                a[cv.EE_ACTION_SLICES[f"ee_{arm}"]] = delta
-        out[ACTION_COLUMNS[representation]] = a.astype(np.float32)
-    joint = np.concatenate([applied[:3], env.robot.servo_targets(env.data)[3:]])
+                block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+                a[block] = pm.delta(targets_before[arm], targets[arm], representation)
+        return a.astype(np.float32)
+
+    out = {EXECUTED: expressed(applied, executed_targets, "ee_delta_ego")}
+    for representation in cv.EE_REPRESENTATIONS:
+        out[ACTION_COLUMNS[representation]] = expressed(labelled, label_targets, representation)
+    joint = np.concatenate([labelled[cv.EE_ACTION_SLICES["base"]], env.robot.servo_targets(env.data)[3:]])
     out[ACTION_COLUMNS["joint"]] = joint.astype(np.float32)
     return out
 
@@ -64,12 +79,15 @@ def record_episode(
     cameras: tuple[str, ...] = cv.CAMERAS,
     noise: float = 1.0,
     dart: tuple[float, float, float] | None = None,
+    dart_hands: tuple[float, float, float] | None = None,
 ) -> EpisodeRecord:
     """Roll out the expert of `task` from `seed` (EE mode, `ee_delta_ego`) and record each frame:
     the observation before the step (the task's environment state included), every representation of
-    the step's action, the active subtask. `dart`: the standard deviation (vx, vy, wz) of the
-    perturbation of the executed base velocity (`BasePerturbation`; default the expert's `DART_SIGMA`);
-    the action columns hold the expert's own commands, `executed_base_velocity` what was executed."""
+    the step's action, the active subtask. `dart`: the standard deviations (vx, vy, wz) of the
+    perturbation of the executed base velocity, `dart_hands` those (x, y, z, base frame) of the velocity
+    that shifts both hands' targets (`Perturbation`; defaults the expert's `DART_SIGMA`,
+    `DART_HAND_SIGMA`); the action columns hold the expert's own commands, `executed_action` what was
+    executed."""
     env = gym.make(f"Astribot/{task}-v0", cameras=cameras, image_size=image_size, action_mode="ee",
                    action_representation="ee_delta_ego", environment_state=True)
     u = env.unwrapped
@@ -77,9 +95,14 @@ def record_episode(
         obs, info = env.reset(seed=seed)
         expert = u.task.expert(noise=noise)
         expert.reset(env, seed=seed)
+        horizon = u.task.episode_seconds
         sigma = expert.DART_SIGMA if dart is None else dart
-        perturb = (BasePerturbation(sigma, np.random.default_rng([seed, 1]), u.task.episode_seconds)
-                   if np.any(np.asarray(sigma) > 0) else None)
+        base_noise = (Perturbation(sigma, np.random.default_rng([seed, 1]), horizon)
+                      if np.any(np.asarray(sigma) > 0) else None)
+        sigma = expert.DART_HAND_SIGMA if dart_hands is None else dart_hands
+        hand_noise = (Perturbation(sigma, np.random.default_rng([seed, 2]), horizon, period=HAND_PERIOD,
+                                   ramp=HAND_RAMP)
+                      if np.any(np.asarray(sigma) > 0) else None)
         record = EpisodeRecord(task=task, seed=seed, instruction=u.task.instruction)
         while True:
             frame = {f"observation.images.{c}": obs["pixels"][c] for c in cameras}
@@ -89,10 +112,13 @@ def record_episode(
             frame["episode_seed"] = np.array([seed], dtype=np.int64)
             before = {arm: pose.copy() for arm, pose in u.controller.ee_targets.items()}
             action = expert.act(obs)
-            executed = action if perturb is None else perturb(action, expert.perturbable)
+            executed = perturbed(
+                action, before, u.controller.representation,
+                base_velocity=None if base_noise is None else base_noise(expert.perturbable),
+                hand_velocity=None if hand_noise is None else hand_noise(expert.hands_perturbable))
             obs, _, terminated, truncated, info = env.step(executed)
-            label = None if perturb is None else action[cv.EE_ACTION_SLICES["base"]]
-            frame.update(actions_of_step(u, before, base_label=label))
+            label = None if base_noise is None and hand_noise is None else action
+            frame.update(actions_of_step(u, before, label=label))
             record.frames.append(frame)
             if terminated or truncated:
                 break

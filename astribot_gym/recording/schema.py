@@ -9,10 +9,12 @@ the others are extra columns, so ablations switch by a config flag instead of re
 | `action.ee_delta_base` | 29 | the same step with base-frame deltas |
 | `action.ee_abs` | 29 | the same step with absolute base-frame target poses |
 | `action.joint` | 25 | joint action: base velocity and the servo targets reached at the end of the step |
-| `executed_base_velocity` | 3 | the base velocity executed: the label's, unless the recorder perturbed it (DART) |
+| `executed_action` | 29 | the `ee_delta_ego` action executed: the label's, unless the recorder perturbed it (DART) |
 
-The action columns are the labels (what the expert commanded); `astribot-replay` re-executes an
-episode with `executed_base_velocity` in place of their base velocity.
+The EE action columns are the labels (what the expert commanded, in each representation); `action.joint`
+holds the labelled base velocity and the servo targets that were reached (joint space has no expert
+label: under the hands' DART perturbation they include it). `astribot-replay` re-executes an episode
+from `executed_action`.
 
 Per frame also: `observation.images.<camera>` (video or image), `observation.state` (43,
 `conventions.STATE_NAMES`), `observation.environment_state` (the task's object state,
@@ -26,8 +28,8 @@ from collections.abc import Sequence
 
 from astribot_gym import conventions as cv
 
-#: The executed base velocity's column (vx, vy, wz); not an `action*` key, so no policy predicts it.
-EXECUTED_BASE = "executed_base_velocity"
+#: The executed action's column (`ee_delta_ego`, 29); not an `action*` key, so no policy predicts it.
+EXECUTED = "executed_action"
 
 #: Representation -> dataset column.
 ACTION_COLUMNS = {
@@ -59,7 +61,8 @@ def dataset_features(
     for representation, column in ACTION_COLUMNS.items():
         names = cv.JOINT_ACTION_NAMES if representation == "joint" else cv.EE_ACTION_NAMES
         features[column] = {"dtype": "float32", "shape": (len(names),), "names": list(names)}
-    features[EXECUTED_BASE] = {"dtype": "float32", "shape": (3,), "names": list(cv.BASE_VELOCITY_NAMES)}
+    features[EXECUTED] = {"dtype": "float32", "shape": (len(cv.EE_ACTION_NAMES),),
+                          "names": list(cv.EE_ACTION_NAMES)}
     features["subtask_index"] = {"dtype": "int64", "shape": (1,), "names": None}
     features["episode_seed"] = {"dtype": "int64", "shape": (1,), "names": None}
     return features

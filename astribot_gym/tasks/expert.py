@@ -18,11 +18,13 @@ class Expert(abc.ABC):
     env's action space (the EE mode, in the env's representation). Small controlled noise (`noise`
     times a per-episode random draw) varies grasp points, speeds and timings between demonstrations.
     `DART_SIGMA`: the standard deviation (vx, vy, wz; m/s, rad/s) of the perturbation the recorder adds
-    to the executed base velocity while `perturbable` (`astribot_gym.recording.BasePerturbation`);
-    zero: none.
+    to the executed base velocity while `perturbable`; `DART_HAND_SIGMA`: that (x, y, z; m/s, base frame)
+    of the velocity by which it shifts both hands' targets while `hands_perturbable`
+    (`astribot_gym.recording.Perturbation`); zero: none.
     """
 
     DART_SIGMA: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    DART_HAND_SIGMA: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __init__(self, noise: float = 1.0):
         self.noise = noise
@@ -47,6 +49,12 @@ class Expert(abc.ABC):
         """Whether the recorder may perturb the base after the last action (`Skills.perturbable`)."""
         assert self.skills is not None, "call reset(env) first"
         return self.skills.perturbable
+
+    @property
+    def hands_perturbable(self) -> bool:
+        """Whether the recorder may perturb the hands after the last action (`Skills.hands_perturbable`)."""
+        assert self.skills is not None, "call reset(env) first"
+        return self.skills.hands_perturbable
 
     @abc.abstractmethod
     def plan(self, skills: Skills) -> Iterator[np.ndarray]:

@@ -19,6 +19,11 @@ from astribot_gym import pose_math as pm
 #: Time (s) a skill's motion takes to reach full speed and to stop from it.
 RAMP_SECONDS = 0.5
 
+#: A `move` lets the recorder perturb the hands (`Skills.hands_perturbable`) while its targets still need
+#: more than this (s, at full speed) to arrive: the perturbation (fading over 0.2 s) then ends before they
+#: do, and the move's own arrival check stays exact.
+REACH_MARGIN = 0.5
+
 
 def gripper_pose(position: np.ndarray, approach: np.ndarray, jaw: np.ndarray) -> np.ndarray:
     """Pose vector for an end effector at `position` approaching along `approach` with the jaws closing
@@ -56,6 +61,8 @@ class Skills:
         #: Set by a plan through a phase that needs a steady base (letting go of an object in a tight
         #: place): the recorder's perturbation then fades out (`perturbable`).
         self.steady = False
+        #: Whether the last action came from a `move` whose targets are still more than REACH_MARGIN away.
+        self.reaching = False
 
     @property
     def base_feedback(self) -> bool:
@@ -69,6 +76,13 @@ class Skills:
         """Whether the recorder may perturb the base now: its command is a feedback law and the plan has
         not asked for a steady base."""
         return self.base_feedback and not self.steady
+
+    @property
+    def hands_perturbable(self) -> bool:
+        """Whether the recorder may perturb the hands' targets now: a `move` heads for its goals from
+        wherever the targets are (so it corrects a perturbation), is not about to arrive, and the plan has
+        not asked for steadiness."""
+        return self.reaching and not self.steady
 
     # ------------------------------------------------------------------------------------ primitives
     def jitter(self, scale: float | np.ndarray, size: int | None = None) -> np.ndarray | float:
@@ -161,7 +175,9 @@ class Skills:
                 remaining = np.asarray(torso) - self.controller.torso_target
                 reach = fraction * torso_speed * dt
                 delta = remaining * min(1.0, reach / max(float(np.max(np.abs(remaining))), 1e-12))
+            self.reaching = to_go > REACH_MARGIN
             yield self.action(step, delta)
+            self.reaching = False
             there = all(pm.pose_error(self.target(arm), goal) < (1e-4, 1e-3) for arm, goal in goals.items())
             torso_there = torso is None or np.allclose(self.controller.torso_target, torso, atol=1e-3)
             tracked = settle is None or all(

@@ -158,6 +158,10 @@ class StoreCatFoodExpert(Expert):
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
     DART_SIGMA = (0.04, 0.04, 0.0)  # the recorder's base perturbation (m/s; `Expert`); the heading is not driven
+    #: The recorder's perturbation of both hands (m/s, base frame; `Expert`): without it no demonstration
+    #: shows a hand brought back to the path, and closed loop `state` policies' hands drifted off it,
+    #: holding the pouch 15 cm high (run `state_v25`), bobbing by 5-10 cm (`state_v24`).
+    DART_HAND_SIGMA = (0.05, 0.05, 0.05)
     #: The insertion (`insert`, m): the pouch's bottom above the cabinet floor as it slides in and where
     #: it is let go; how far its centre is inside the front face where it starts down and where let go.
     SLIDE_CLEARANCE, RELEASE_CLEARANCE = 0.07, 0.015

@@ -8,8 +8,10 @@ flight; --resume continues an existing dataset to the requested count with fresh
 Expert diversity: every episode has its own seed, which randomizes the scene and the robot's start
 (see each task's docstring) and the expert's controlled noise (grasp points, timings; --noise scales
 it, 0 disables it). DART: while the expert's base command is a feedback law, the executed base velocity
-is perturbed by a smooth random signal (--dart, default the task expert's `DART_SIGMA`) and the frames are
-labelled with the expert's own command, so the demonstrations show it correcting from off its path.
+is perturbed by a smooth random signal (--dart, default the task expert's `DART_SIGMA`), and while its hands
+head for a goal, both hands' targets are shifted by another (--dart-hands, default `DART_HAND_SIGMA`); the
+frames are labelled with the expert's own command, so the demonstrations show it correcting from off its
+path.
 """
 
 from __future__ import annotations
@@ -50,6 +52,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--dart", type=float, nargs=3, default=None, metavar=("VX", "VY", "WZ"),
                         help="std of the perturbation of the executed base velocity (m/s, m/s, rad/s; 0 0 0 "
                              "disables it; default: the task expert's DART_SIGMA)")
+    parser.add_argument("--dart-hands", type=float, nargs=3, default=None, metavar=("VX", "VY", "VZ"),
+                        help="std of the base-frame velocity that shifts both hands' targets (m/s; 0 0 0 "
+                             "disables it; default: the task expert's DART_HAND_SIGMA)")
     parser.add_argument("--resume", action="store_true", help="add to an existing dataset up to --episodes")
     parser.add_argument("--keep-failures", action="store_true", help="keep unsuccessful episodes too")
     args = parser.parse_args(argv)
@@ -61,8 +66,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         parser.error("--resolution must be at least 16")
     if args.workers < 1:
         parser.error("--workers must be at least 1")
-    if args.dart is not None and not all(math.isfinite(x) and x >= 0 for x in args.dart):
-        parser.error(f"--dart takes three finite non-negative standard deviations, got {args.dart}")
+    for flag, sigma in (("--dart", args.dart), ("--dart-hands", args.dart_hands)):
+        if sigma is not None and not all(math.isfinite(x) and x >= 0 for x in sigma):
+            parser.error(f"{flag} takes three finite non-negative standard deviations, got {sigma}")
     try:
         check_collection_seeds(args.seed, args.episodes)
     except ValueError as error:
@@ -92,7 +98,7 @@ def collect(args: argparse.Namespace) -> dict[str, int]:
             while len(pending) < min(2 * args.workers, args.episodes - done - kept):
                 check_collection_seeds(next_seed, 1)  # (failed episodes use up seeds too)
                 pending.append(pool.submit(record_episode, args.task, next_seed, size, noise=args.noise,
-                                           dart=args.dart))
+                                           dart=args.dart, dart_hands=args.dart_hands))
                 next_seed += 1
             record = pending.popleft().result()
             if record.success or args.keep_failures:

@@ -1,9 +1,9 @@
 """`astribot-replay`: re-execute recorded actions from each episode's seed and check the demonstrations.
 
-For every episode it rebuilds the initial state from `episode_seed`, executes the recorded actions of
-one representation (the EE mode for `ee_*`, the joint mode for `joint`) with the base velocity that was
-executed (`executed_base_velocity`: the labels' own unless the recorder perturbed it), holds still for
-up to 2 s for an event under way at the end (a toy in flight), and reports task success,
+For every episode it rebuilds the initial state from `episode_seed`, executes in one representation
+(the EE mode for `ee_*`, the joint mode for `joint`) what was executed (`executed_action`: the labels
+unless the recorder perturbed them, re-expressed in that representation; datasets recorded before it
+existed: the representation's labels), holds still for up to 2 s for an event under way at the end (a toy in flight), and reports task success,
 per-joint-group tracking error (commanded servo target vs measured position, every step), and a PNG
 like the paper's tracking figure: commanded vs actual for 6 joints, with the error.
 """
@@ -25,7 +25,8 @@ from tqdm import tqdm  # noqa: E402
 
 import astribot_gym  # noqa: E402, F401
 from astribot_gym import conventions as cv  # noqa: E402
-from astribot_gym.recording import ACTION_COLUMNS, EXECUTED_BASE  # noqa: E402
+from astribot_gym import pose_math as pm  # noqa: E402
+from astribot_gym.recording import ACTION_COLUMNS, EXECUTED  # noqa: E402
 from astribot_gym.tasks import TASKS, get_task  # noqa: E402
 
 #: Joint groups for tracking statistics: name -> indices into DOF_NAMES.
@@ -47,14 +48,14 @@ def task_of(instruction: str) -> str:
 
 
 def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, dict[int, dict]]:
-    """(task name, episode index -> {seed, actions}) from a dataset, without decoding any video; the
-    actions' base velocity is the executed one where the dataset records it."""
+    """(task name, episode index -> {seed, actions, executed}) from a dataset, without decoding any video:
+    the representation's recorded actions and the executed ones (`executed_action`, None where the
+    dataset predates it)."""
     dataset = LeRobotDataset(repo_id, root=root)
     column = ACTION_COLUMNS[representation]
     columns = ["episode_index", "frame_index", "episode_seed", "task_index", column]
-    base = (cv.JOINT_ACTION_SLICES if representation == "joint" else cv.EE_ACTION_SLICES)["base"]
-    executed = EXECUTED_BASE in dataset.meta.features  # (datasets recorded before it existed: the labels')
-    table = dataset.hf_dataset.select_columns(columns + [EXECUTED_BASE] * executed)
+    recorded = EXECUTED in dataset.meta.features
+    table = dataset.hf_dataset.select_columns(columns + [EXECUTED] * recorded)
     table = table.with_format("numpy")[:]
     tasks = {task_of(t) for t in dataset.meta.tasks.index}
     if len(tasks) != 1:
@@ -63,10 +64,9 @@ def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, d
     for index in np.unique(table["episode_index"]):
         rows = np.flatnonzero(table["episode_index"] == index)
         rows = rows[np.argsort(table["frame_index"][rows])]
-        actions = np.stack(table[column][rows])
-        if executed:
-            actions[:, base] = np.stack(table[EXECUTED_BASE][rows])
-        episodes[int(index)] = {"seed": int(table["episode_seed"][rows[0]]), "actions": actions}
+        episodes[int(index)] = {"seed": int(table["episode_seed"][rows[0]]),
+                                "actions": np.stack(table[column][rows]),
+                                "executed": np.stack(table[EXECUTED][rows]) if recorded else None}
     return tasks.pop(), episodes
 
 
@@ -75,14 +75,27 @@ def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, d
 SETTLE_SECONDS = 2.0
 
 
-def replay_episode(task: str, seed: int, actions: np.ndarray, representation: str) -> dict:
-    """Execute `actions` from the initial state of `seed`, then hold still until the task ends (at most
-    `SETTLE_SECONDS`); record commanded and measured joint positions."""
+def replay_episode(
+    task: str, seed: int, actions: np.ndarray, representation: str, executed: np.ndarray | None = None,
+) -> dict:
+    """Execute `actions` (`representation`) from the initial state of `seed`, then hold still until the
+    task ends (at most `SETTLE_SECONDS`); record commanded and measured joint positions. `executed` (the
+    `executed_action` column, `ee_delta_ego`) replaces what the recorder perturbed: the base velocity of
+    joint actions; in the EE modes the whole action, its arm blocks re-expressed from the reset targets."""
     mode = "joint" if representation == "joint" else "ee"
     kwargs = {} if mode == "joint" else {"action_representation": representation}
     env = gym.make(f"Astribot/{task}-v0", cameras=(), action_mode=mode, **kwargs)
     u = env.unwrapped
     env.reset(seed=seed)
+    if executed is not None and mode == "joint":
+        actions = actions.copy()
+        actions[:, cv.JOINT_ACTION_SLICES["base"]] = executed[:, cv.EE_ACTION_SLICES["base"]]
+    elif executed is not None:
+        actions = executed.astype(np.float64)
+        for arm in cv.ARMS:
+            block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+            actions[:, block] = pm.convert_actions(actions[:, block], u.controller.ee_targets[arm],
+                                                   "ee_delta_ego", representation)
     commanded, measured = [], []
     info: dict = {}
     settle = round(SETTLE_SECONDS * cv.CONTROL_HZ)
@@ -154,7 +167,8 @@ def main(argv: list[str] | None = None) -> None:
     unknown = sorted(set(selected) - set(episodes))
     if unknown:
         raise SystemExit(f"astribot-replay: episodes {unknown} are not in {args.root}")
-    results = [replay_episode(task, episodes[i]["seed"], episodes[i]["actions"], args.representation)
+    results = [replay_episode(task, episodes[i]["seed"], episodes[i]["actions"], args.representation,
+                              episodes[i]["executed"])
                for i in tqdm(selected, desc=f"astribot-replay {task}", unit="episode")]
     successes = sum(r["success"] for r in results)
     stats = tracking_statistics(results)
