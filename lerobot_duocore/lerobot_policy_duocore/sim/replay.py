@@ -3,9 +3,10 @@
 For every episode it rebuilds the initial state from `episode_seed`, executes in one representation
 (the EE mode for `ee_*`, the joint mode for `joint`) what was executed (`executed_action`: the labels
 unless the recorder perturbed them, re-expressed in that representation; datasets recorded before it
-existed: the representation's labels), holds still for up to 2 s for an event under way at the end (a toy in flight), and reports task success,
-per-joint-group tracking error (commanded servo target vs measured position, every step), and a PNG
-like the paper's tracking figure: commanded vs actual for 6 joints, with the error.
+existed: the representation's labels), holds still for up to 2 s for an event under way at the end (a
+toy in flight), and reports task success, per-joint-group tracking error (commanded servo target vs
+measured position, every step), and a PNG like the paper's tracking figure: commanded vs actual for 6
+joints, with the error.
 """
 
 from __future__ import annotations
