@@ -12,7 +12,7 @@ from astribot_gym import pose_math as pm
 from astribot_gym.recording import EXECUTED, Perturbation, perturbed, record_episode
 from astribot_gym.tasks import get_task
 from astribot_gym.tasks.environment_state import state_names
-from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
+from astribot_gym.tasks.store_cat_food import CARRY_POSITION, StoreCatFoodExpert
 
 
 def test_perturbation_is_smooth_gated_and_of_the_given_size():
@@ -58,10 +58,11 @@ def test_a_hand_perturbation_moves_both_targets_together_in_the_base_frame(repre
 
 @pytest.fixture(scope="module")
 def cat_food_record():
-    """One StoreCatFood demonstration recorded with the expert's DART perturbation, no cameras."""
+    """One StoreCatFood demonstration recorded with the expert's DART perturbation, no cameras (seed 1: the
+    one whose pouch the expert held up at the cabinet for 7.8 s while its base sought a 1 cm band)."""
     assert np.any(np.array(StoreCatFoodExpert.DART_SIGMA) > 0)
     assert np.any(np.array(StoreCatFoodExpert.DART_HAND_SIGMA) > 0)
-    return record_episode("StoreCatFood", seed=0, cameras=())
+    return record_episode("StoreCatFood", seed=1, cameras=())
 
 
 def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(cat_food_record):
@@ -82,6 +83,19 @@ def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(ca
     np.testing.assert_allclose(label[station, 0], 1.5 * (distance[station] - spot), atol=1e-4)
     for representation in ("action.ee_delta_base", "action.ee_abs", "action.joint"):  # every column: labels
         np.testing.assert_array_equal(np.stack([f[representation][:3] for f in record.frames]), label)
+
+
+def test_the_pouch_goes_down_as_soon_as_the_perturbed_base_reaches_the_cabinet(cat_food_record):
+    """What starts the insertion must be visible in the state: the base arriving near its spot, not the
+    moment a perturbed base happens to meet a tight band. In front of the cabinet the pouch stays at carry
+    height only for the carry's arrival and the drive's 0.5 s settle (a 1 cm band held it there 1.7-7.8 s,
+    and `state` policies trained on that held it up in front of the opening, run `state_v26`)."""
+    names = state_names(get_task("StoreCatFood").environment_state)
+    env_state = np.stack([f["observation.environment_state"] for f in cat_food_record.frames])
+    near = np.abs(env_state[:, names.index("cabinet_x")] - StoreCatFoodExpert.CABINET_STANDOFF) < 0.06
+    high = env_state[:, names.index("cat_food_z")] > CARRY_POSITION[1] - 0.01
+    assert cat_food_record.success and near.any()
+    assert np.sum(near & high) * cv.CONTROL_DT < 1.5
 
 
 def test_hands_are_perturbed_together_only_while_a_move_heads_for_its_goal(cat_food_record):
@@ -117,9 +131,11 @@ def test_a_perturbed_episode_replays_from_what_was_executed(cat_food_record, tmp
     writer.write(cat_food_record)
     writer.close()
     task, episodes = replay.load_episodes("astribot/StoreCatFood", root, representation)
+    episode = episodes[0]
     executed = np.stack([f[EXECUTED] for f in cat_food_record.frames])
-    np.testing.assert_array_equal(episodes[0]["executed"], executed)
+    np.testing.assert_array_equal(episode["executed"], executed)
     if representation == "ee_delta_ego":
-        assert not np.allclose(episodes[0]["actions"], executed)  # (the labels are the expert's own)
-    result = replay.replay_episode(task, 0, episodes[0]["actions"], representation, episodes[0]["executed"])
+        assert not np.allclose(episode["actions"], executed)  # (the labels are the expert's own)
+    assert episode["seed"] == cat_food_record.seed
+    result = replay.replay_episode(task, episode["seed"], episode["actions"], representation, episode["executed"])
     assert result["success"]

@@ -137,7 +137,7 @@ class Skills:
     # --------------------------------------------------------------------------------------- skills
     def move(
         self,
-        goals: Mapping[str, np.ndarray],
+        goals: Mapping[str, np.ndarray] | Callable[[], Mapping[str, np.ndarray]],
         speed: float = 0.4,
         angular_speed: float = 1.5,
         torso: np.ndarray | None = None,
@@ -146,7 +146,8 @@ class Skills:
         timeout: float = 6.0,
         ramp: float = RAMP_SECONDS,
     ) -> Iterator[np.ndarray]:
-        """Move the arm targets to `goals` (base frame) at up to `speed` (m/s) / `angular_speed` (rad/s),
+        """Move the arm targets to `goals` (base frame; a callable is asked for them anew every step, for
+        goals fixed to something the base moves against) at up to `speed` (m/s) / `angular_speed` (rad/s),
         and the torso toward the posture `torso` along a straight line in joint space, its fastest joint
         at up to `torso_speed` (rad/s). Ends once the targets
         are there and, unless `settle` is None, the hands track them within (m, rad).
@@ -157,9 +158,11 @@ class Skills:
         of at the joints' acceleration limits (whose reaction forces would tip the robot)."""
         dt = cv.CONTROL_DT
         fraction = 0.0
+        goals_of = goals if callable(goals) else lambda fixed=goals: fixed
         for _ in range(round(timeout / dt)):
+            now = goals_of()
             remaining = [max(pm.pose_error(self.target(arm), goal) / np.array([speed, angular_speed]))
-                         for arm, goal in goals.items()]
+                         for arm, goal in now.items()]
             if torso is not None:
                 remaining.append(np.max(np.abs(np.asarray(torso) - self.controller.torso_target)) / torso_speed)
             to_go = max(remaining, default=0.0)
@@ -169,7 +172,7 @@ class Skills:
                 fraction = 1.0
             step = {arm: pm.limit_distance(goal, self.target(arm), fraction * speed * dt,
                                            fraction * angular_speed * dt)
-                    for arm, goal in goals.items()}
+                    for arm, goal in now.items()}
             delta = None
             if torso is not None:  # a straight line in joint space: every torso joint arrives together
                 remaining = np.asarray(torso) - self.controller.torso_target
@@ -178,10 +181,10 @@ class Skills:
             self.reaching = to_go > REACH_MARGIN
             yield self.action(step, delta)
             self.reaching = False
-            there = all(pm.pose_error(self.target(arm), goal) < (1e-4, 1e-3) for arm, goal in goals.items())
+            there = all(pm.pose_error(self.target(arm), goal) < (1e-4, 1e-3) for arm, goal in now.items())
             torso_there = torso is None or np.allclose(self.controller.torso_target, torso, atol=1e-3)
             tracked = settle is None or all(
-                np.all(np.array(self.tracking_error(arm)) < settle) for arm in goals
+                np.all(np.array(self.tracking_error(arm)) < settle) for arm in now
             )
             if there and torso_there and tracked:
                 return
@@ -206,9 +209,10 @@ class Skills:
     def approach(
         self, error: Callable[[], np.ndarray], max_speed: float, steps: int, settle: float,
         accel: float | None = None, during: Iterator[np.ndarray] | None = None, hold: bool = False,
+        tolerance: float = 0.01,
     ) -> Iterator[np.ndarray]:
         """Drive the base until `error()` (the planar offset (x, y) of where it should be, in the base
-        frame, and optionally the heading it should turn by, rad) is within 1 cm (and 0.01 rad):
+        frame, and optionally the heading it should turn by, rad) is within `tolerance` (m; and 0.01 rad):
         velocity 1.5 /s times the offset, clipped to `max_speed` per axis (m/s, rad/s), changing by at
         most `accel` (m/s^2, rad/s^2; None: at once) per second, at most `steps` control steps; then
         stop and wait `settle` seconds. `during`: an arm motion (a skill's generator) run alongside,
@@ -228,7 +232,7 @@ class Skills:
         self._station, self._driving = None, True
         for _ in range(steps):
             e = np.asarray(error(), dtype=np.float64)
-            if np.linalg.norm(e[:2]) < 0.01 and (len(e) < 3 or abs(e[2]) < 0.01):
+            if np.linalg.norm(e[:2]) < tolerance and (len(e) < 3 or abs(e[2]) < 0.01):
                 break
             self.base_velocity = law(e)
             yield self._next(during)

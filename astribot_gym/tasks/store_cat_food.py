@@ -30,7 +30,7 @@ Success Conditions (`info["conditions"]` reports each flag):
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -157,7 +157,13 @@ class StoreCatFoodExpert(Expert):
     HOVER_JITTER = np.array([0.03, 0.03, 0.03])
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
-    DART_SIGMA = (0.04, 0.04, 0.0)  # the recorder's base perturbation (m/s; `Expert`); the heading is not driven
+    #: Where the drive to the cabinet hands over to keeping station (m from the spot): the base DART pushes
+    #: the base 1-4 cm about the spot, so a 1 cm band was met after a random wait (1-7 s) with the pouch
+    #: held still at carry height, a start of the insertion no state shows; `state` policies trained on
+    #: that averaged waiting and lowering and held the pouch up in front of the opening (run `state_v26`).
+    HOLD_TOLERANCE = 0.03
+    #: The recorder's base perturbation (m/s; `Expert`); the heading is not driven.
+    DART_SIGMA = (0.04, 0.04, 0.0)
     #: The recorder's perturbation of both hands (m/s, base frame; `Expert`): without it no demonstration
     #: shows a hand brought back to the path, and closed loop `state` policies' hands drifted off it,
     #: holding the pouch 15 cm high (run `state_v25`), bobbing by 5-10 cm (`state_v24`).
@@ -238,17 +244,19 @@ class StoreCatFoodExpert(Expert):
         shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
         carry = s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
         yield from self.drive_to_cabinet(s, self.CABINET_STANDOFF, accel=self.DRIVE_ACCEL, during=carry,
-                                         hold=True)
+                                         hold=True, tolerance=self.HOLD_TOLERANCE)
 
     def drive_to_cabinet(
         self, s: Skills, standoff: float, lateral: float = 0.0, accel: float | None = None,
         during: Iterator[np.ndarray] | None = None, settle: float = 0.5, hold: bool = False,
+        tolerance: float = 0.01,
     ) -> Iterator[np.ndarray]:
         """Base centre to `standoff` (m) in front of the cabinet's front face and `lateral` (m) to the
-        right of its centre line (`accel`, `during`, `settle`, `hold`: as `Skills.approach`)."""
+        right of its centre line (`accel`, `during`, `settle`, `hold`, `tolerance`: as `Skills.approach`)."""
         # the cabinet is seen `lateral` to the left
         yield from s.approach(lambda: s.ctx.in_base(s.ctx.position(CABINET))[:2] - [standoff, lateral],
-                              max_speed=0.4, steps=200, settle=settle, accel=accel, during=during, hold=hold)
+                              max_speed=0.4, steps=200, settle=settle, accel=accel, during=during, hold=hold,
+                              tolerance=tolerance)
 
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
         """Lower the pouch to SLIDE_CLEARANCE above the cabinet floor outside, slide it in level until its
@@ -260,19 +268,30 @@ class StoreCatFoodExpert(Expert):
         full depth, and a `state` policy that came in 3.4 cm low (run `state_v23`) struck the floor's
         front edge, lifted the pouch into the top with 250 N and tipped. Level and high while the pouch
         crosses the front edge, low only once it is over the floor, the pouch crosses the edge at least
-        4 cm above it and the hands stay 2 cm below the top (`tests/test_tasks.py`)."""
-        cabinet = s.ctx.in_base(s.ctx.position(CABINET))
+        4 cm above it and the hands stay 2 cm below the top (`tests/test_tasks.py`).
+
+        The base keeps station meanwhile, correcting up to HOLD_TOLERANCE and the recorder's perturbation:
+        the hands' goals are fixed to the cabinet, not to where the base stood as the insertion began (with
+        those, a base handing over 3 cm off let go of two pouches in 100 badly)."""
+        start = s.ctx.in_base(s.ctx.position(CABINET))
         cabinet_floor = -s.env.model.body("base").pos[2] + CABINET_FLOOR
         bag_p, _ = s.ctx.pose_in_base(BAG)
         targets = {arm: s.target(arm) for arm in cv.ARMS}
 
-        def shifted(depth: float, clearance: float) -> dict[str, np.ndarray]:
-            """Every hand moved with the pouch to its centre `depth` inside, its bottom `clearance` up."""
+        def shifted(depth: float, clearance: float) -> Callable[[], dict[str, np.ndarray]]:
+            """Every hand moved with the pouch to its centre `depth` inside, its bottom `clearance` up, and
+            across with the cabinet as the base keeps station: the goals are fixed to the cabinet."""
             bottom = bag_p[2] - BAG_HALF_HEIGHT
-            shift = [cabinet[0] + depth - bag_p[0], 0.0, cabinet_floor + clearance - bottom]
-            return {a: t + np.r_[shift, np.zeros(6)] for a, t in targets.items()}
 
-        outside = shifted(bag_p[0] - cabinet[0], self.SLIDE_CLEARANCE)
+            def goals() -> dict[str, np.ndarray]:
+                cabinet = s.ctx.in_base(s.ctx.position(CABINET))
+                shift = [cabinet[0] + depth - bag_p[0], cabinet[1] - start[1],
+                         cabinet_floor + clearance - bottom]
+                return {a: t + np.r_[shift, np.zeros(6)] for a, t in targets.items()}
+
+            return goals
+
+        outside = shifted(bag_p[0] - start[0], self.SLIDE_CLEARANCE)
         yield from s.move(outside, speed=0.12, timeout=6.0, settle=(0.02, 0.1))
         yield from s.move(shifted(self.OVER_LIP, self.SLIDE_CLEARANCE), speed=0.15, timeout=6.0,
                           settle=(0.02, 0.1))
@@ -282,7 +301,7 @@ class StoreCatFoodExpert(Expert):
         inside = shifted(self.DEPTH, self.RELEASE_CLEARANCE)
         yield from s.move(inside, speed=0.1, timeout=3.0, settle=None)
         yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.5)
-        back = shifted(bag_p[0] - cabinet[0] - 0.05, self.RELEASE_CLEARANCE + 0.07)
+        back = shifted(bag_p[0] - start[0] - 0.05, self.RELEASE_CLEARANCE + 0.07)
         yield from s.move(back, speed=0.15, timeout=6.0, settle=(0.03, 0.2))
 
     def close_door(self, s: Skills) -> Iterator[np.ndarray]:
