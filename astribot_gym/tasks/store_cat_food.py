@@ -157,11 +157,14 @@ class StoreCatFoodExpert(Expert):
     HOVER_JITTER = np.array([0.03, 0.03, 0.03])
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
-    #: Where the drive to the cabinet hands over to keeping station (m from the spot): the base DART pushes
-    #: the base 1-4 cm about the spot, so a 1 cm band was met after a random wait (1-7 s) with the pouch
-    #: held still at carry height, a start of the insertion no state shows; `state` policies trained on
-    #: that averaged waiting and lowering and held the pouch up in front of the opening (run `state_v26`).
-    HOLD_TOLERANCE = 0.03
+    #: Where the drive to the cabinet hands over to keeping station (m from the spot), and the insertion
+    #: begins. The base DART pushes the base 1-4 cm about the spot, so a 1 cm band was met after a random
+    #: wait (1.7-7.8 s) with the pouch held still at carry height, a start no state shows; `state` policies
+    #: trained on that averaged waiting and lowering (run `state_v26`). With a 3 cm band every lowering
+    #: began with the base within 3 cm of the spot; a policy that lowered 7 cm short never closed the gap (its
+    #: base drifted 4 cm further back, run `state_v27`): the demonstrations now lower while the base still
+    #: closes the last 8 cm.
+    HOLD_TOLERANCE = 0.08
     #: The recorder's base perturbation (m/s; `Expert`); the heading is not driven.
     DART_SIGMA = (0.04, 0.04, 0.0)
     #: The recorder's perturbation of both hands (m/s, base frame; `Expert`): without it no demonstration
