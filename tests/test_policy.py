@@ -163,6 +163,20 @@ def test_select_action_and_chunk_contract(tiny_dataset):
     assert post(actions[0]).shape == (2, 29)  # unnormalized to the action's units
 
 
+def test_episode_noise_starts_every_chunk_of_an_episode_from_the_same_noise(tiny_dataset):
+    """With `episode_noise` (DDIM) one observation gives one chunk all episode long, and another after
+    `reset`; with fresh noise per chunk (the default) two calls differ."""
+    policy, pre, _, dataset = from_dataset(tiny_dataset, episode_noise=True)
+    policy.eval()
+    batch = pre(first_batch(dataset, batch_size=2))
+    first = policy.predict_action_chunk(batch)
+    torch.testing.assert_close(policy.predict_action_chunk(batch), first, rtol=0, atol=0)
+    policy.reset()
+    assert not torch.allclose(policy.predict_action_chunk(batch), first)
+    policy.config.episode_noise = False
+    assert not torch.allclose(policy.predict_action_chunk(batch), policy.predict_action_chunk(batch))
+
+
 @pytest.mark.parametrize("prediction_type", ["epsilon", "sample"])
 def test_training_overfits_a_tiny_batch(tiny_dataset, prediction_type):
     """The denoising loss on a fixed batch (same noise and diffusion steps before and after) falls

@@ -154,6 +154,10 @@ class DuoCoreConfig(PreTrainedConfig):
         prediction_type: what the denoiser predicts, "epsilon" (the noise) or "sample" (the clean chunk).
         clip_sample / clip_sample_range: clip the denoised chunk (actions are normalized to [-1, 1]).
         inference_scheduler / num_inference_steps: the sampler used by `predict_action_chunk`.
+        episode_noise: draw the sampler's starting noise once per episode (at `reset`) and start every
+            chunk of the episode from it. DDIM is deterministic given its start, so the chunks of
+            nearby observations then agree, where fresh noise per chunk may pick another of the
+            demonstrations' variants at every inference (a jump at each seam that RTG has to blend).
         do_mask_loss_for_padding: leave out the copy-padded steps past an episode's end.
         use_rtg: execute chunks through RTG in `select_action` (the paper's deployment): every
             `n_action_steps` steps a new chunk is blended into the executing trajectory; otherwise
@@ -207,6 +211,7 @@ class DuoCoreConfig(PreTrainedConfig):
     clip_sample_range: float = 1.0
     inference_scheduler: str = "DDIM"
     num_inference_steps: int = 10
+    episode_noise: bool = False
     do_mask_loss_for_padding: bool = True
 
     use_rtg: bool = True

@@ -241,14 +241,18 @@ class DuoCorePolicy(PreTrainedPolicy):
         return self.parameters()
 
     def reset(self) -> None:
-        """Forget queued actions and the RTG trajectories (call at every episode start)."""
+        """Forget queued actions, the RTG trajectories and the episode's noise (call at every episode start)."""
         self._action_queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
         self._streams: list[RTGActionStream] = []
         self._step = 0
+        self._episode_noise: Tensor | None = None
 
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], noise: Tensor | None = None) -> Tensor:
-        """(B, chunk_size, A) normalized actions for the current observation (call in eval mode)."""
+        """(B, chunk_size, A) normalized actions for the current observation (call in eval mode);
+        without `noise`, from the episode's noise (`episode_noise`) or fresh noise."""
+        if noise is None and self.config.episode_noise:
+            noise = self._noise_of_episode(batch)
         chunk = self.model.sample(self._with_offsets(batch), noise)
         return chunk if self.relative is None else self.relative.to_absolute(chunk, batch[OBS_STATE])
 
@@ -262,6 +266,19 @@ class DuoCorePolicy(PreTrainedPolicy):
             self._action_queue.extend(chunk[:, : self.config.n_action_steps].transpose(0, 1))
         return self._action_queue.popleft()
 
+    def _noise_of_episode(self, batch: dict[str, Tensor]) -> Tensor:
+        """The sampler's starting noise drawn at this episode's first chunk (again if the batch size changes)."""
+        key = self._input_key
+        shape = (batch[key].shape[0], self.config.chunk_size, self.model.action_dim)
+        if self._episode_noise is None or self._episode_noise.shape != shape:
+            self._episode_noise = torch.randn(shape, device=batch[key].device)
+        return self._episode_noise
+
+    @property
+    def _input_key(self) -> str:
+        """A batch key every observation has (the first input), for the batch size and device."""
+        return (self.model.encoder.cameras + self.model.encoder.vectors)[0]
+
     def _with_offsets(self, batch: dict[str, Tensor]) -> dict[str, Tensor]:
         """The batch with `observation.object_offsets` added when the policy uses them."""
         if self.offsets is None:
@@ -269,7 +286,7 @@ class DuoCorePolicy(PreTrainedPolicy):
         return {**batch, OBS_OBJECT_OFFSETS: self.offsets(batch[OBS_STATE], batch[OBS_ENV_STATE])}
 
     def _select_with_rtg(self, batch: dict[str, Tensor], noise: Tensor | None) -> Tensor:
-        key = (self.model.encoder.cameras + self.model.encoder.vectors)[0]
+        key = self._input_key
         batch_size = batch[key].shape[0]
         if len(self._streams) != batch_size:
             self._streams = [self._rtg_stream() for _ in range(batch_size)]
