@@ -122,6 +122,62 @@ def test_injected_latency_and_the_tick_deltas_add_up(env):
     assert moved == pytest.approx(STEP * 20 * 2.0, rel=0.1)
 
 
+class TimedObservations:
+    """The runner's env, stamping each observation with the sim time it was taken at."""
+
+    def __init__(self, env):
+        self.env = env
+
+    def __getattr__(self, name: str):
+        return getattr(self.env, name)
+
+    def observe(self) -> dict:
+        return {**self.env.observe(), "time": self.env.data.time}
+
+
+class RampPolicy:
+    """Absolute hand targets along a ramp in time: frame k's action moves the left hand to
+    x0 + SPEED * k / fps (a recorded trajectory, indexed by the frame it was commanded at)."""
+
+    representation = "ee_abs"
+    SPEED = 0.06
+
+    def __init__(self, hold: np.ndarray):
+        self.hold = hold
+
+    def reset(self, seed: int | None = None) -> None:
+        pass
+
+    def frame_action(self, k: float) -> np.ndarray:
+        action = self.hold.copy()
+        action[LEFT.start] += self.SPEED * k / cv.CONTROL_HZ
+        return action
+
+    def __call__(self, observation: dict) -> np.ndarray:
+        k = observation["time"] * cv.CONTROL_HZ
+        return np.stack([self.frame_action(k + i) for i in range(32)])
+
+
+def test_a_chunk_step_is_reached_when_env_step_reaches_its_recorded_action():
+    """`env.step(a_k)` reaches frame k's action at the step's end, (k + 1) / fps; the runner reaches a
+    chunk's step i, observed at t, at t + (i + 1) / fps, so the hand targets follow the demonstration's
+    clock, not a step ahead of it (3 mm at this speed)."""
+    env = make_runner_env("ThrowToy", "ee_abs", (), 0)
+    try:
+        env.reset(seed=0)
+        policy = RampPolicy(env.hold_action())
+        for k in range(30):
+            env.step(policy.frame_action(k))
+        stepped = env.controller.ee_targets["left"][0]
+        runner = AsyncRunner(TimedObservations(env), policy, RTGActionStream(RTGConfig(), "ee_abs"), latency=0.1)
+        runner.run_episode(seed=0, max_seconds=30 / cv.CONTROL_HZ)
+        ran = env.controller.ee_targets["left"][0]
+    finally:
+        env.close()
+    assert stepped == pytest.approx(policy.hold[LEFT.start] + RampPolicy.SPEED * 29 / cv.CONTROL_HZ, abs=1e-6)
+    assert ran == pytest.approx(stepped, abs=5e-4)
+
+
 def test_measured_latency_is_the_inference_wall_time(env):
     runner = AsyncRunner(env, ForwardPolicy(sleep=0.06), RTGActionStream(RTGConfig(), "ee_delta_ego"))
     result = runner.run_episode(seed=1, max_seconds=0.8)
