@@ -93,3 +93,15 @@ def test_base_feedback_fit_names_what_it_cannot_fit(tiny_dataset, tmp_path):
         run = subprocess.run([sys.executable, script, *common, "--entry", entry], capture_output=True, text=True,
                              timeout=300)
         assert run.returncode != 0 and message in run.stderr, run.stderr[-500:]
+
+
+def test_runner_replay_reproduces_a_demonstration_through_the_async_runner(tiny_dataset, tmp_path):
+    """A demonstration's executed actions, served as 32-step chunks through the async runner and RTG at
+    100 ms latency, still solve its seed: the execution path a trained policy runs on loses nothing."""
+    out = tmp_path / "replay.json"
+    run = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "runner_replay.py"), "--root",
+                          str(tiny_dataset), "--episodes", "1", "--latency", "0.1", "--output", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-1000:]
+    result = json.loads(out.read_text())
+    assert result["task"] == "ThrowToy" and result["latency"]["0.1"]["success"] == 1, result

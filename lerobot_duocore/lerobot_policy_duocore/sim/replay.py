@@ -76,6 +76,17 @@ def load_episodes(repo_id: str, root: Path, representation: str) -> tuple[str, d
 SETTLE_SECONDS = 2.0
 
 
+def executed_as(executed: np.ndarray, ee_targets: dict, representation: str) -> np.ndarray:
+    """The `executed_action` column (`ee_delta_ego`) in an EE `representation`: its arm blocks
+    integrated from the hand targets `ee_targets` (arm -> (position, rotation)) at the episode's reset."""
+    actions = executed.astype(np.float64)
+    for arm in cv.ARMS:
+        block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+        actions[:, block] = pm.convert_actions(actions[:, block], ee_targets[arm], "ee_delta_ego",
+                                               representation)
+    return actions
+
+
 def replay_episode(
     task: str, seed: int, actions: np.ndarray, representation: str, executed: np.ndarray | None = None,
 ) -> dict:
@@ -92,11 +103,7 @@ def replay_episode(
         actions = actions.copy()
         actions[:, cv.JOINT_ACTION_SLICES["base"]] = executed[:, cv.EE_ACTION_SLICES["base"]]
     elif executed is not None:
-        actions = executed.astype(np.float64)
-        for arm in cv.ARMS:
-            block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
-            actions[:, block] = pm.convert_actions(actions[:, block], u.controller.ee_targets[arm],
-                                                   "ee_delta_ego", representation)
+        actions = executed_as(executed, u.controller.ee_targets, representation)
     commanded, measured = [], []
     info: dict = {}
     settle = round(SETTLE_SECONDS * cv.CONTROL_HZ)
