@@ -2,10 +2,10 @@
 
 A trained policy runs through `AsyncRunner`: chunks of 32 absolute targets observed at t, arriving a
 latency later, blended by RTG at 250 Hz. This serves each demonstration's executed actions
-(`executed_action`, as `astribot-replay` executes them) the same way: the chunk observed at sim time
-t holds frames k = round(t * fps) to k + 31 of the recording (then its last targets, the base and
-torso still), so a policy that reproduced its demonstrations exactly would score this. A failure here is the
-execution path's (timing, RTG's limits, the 250 Hz IK), not the learning's. Writes
+(`executed_action`, as `astribot-replay` executes them) the same way (`sim/recorded_chunks.py`): the
+chunk observed at sim time t holds frames k = round(t * fps) to k + 31 of the recording, so a
+policy that reproduced its demonstrations exactly would score this. A failure here is the execution
+path's (timing, RTG's limits, the 250 Hz IK), not the learning's. Writes
 benchmarks/results/runner_replay.json.
 
     python benchmarks/runner_replay.py --root outputs/pipeline/StoreCatFood/dataset_64px_state
@@ -18,7 +18,6 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
 from tqdm import tqdm
 
 from astribot_gym import conventions as cv
@@ -26,45 +25,9 @@ from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.rtg.config import RTGConfig
 from lerobot_policy_duocore.sim import replay
 from lerobot_policy_duocore.sim.async_runner import AsyncRunner, make_runner_env
+from lerobot_policy_duocore.sim.recorded_chunks import RecordedChunks, TimedEnv
 
 RESULTS = Path(__file__).resolve().parent / "results"
-CHUNK = 32
-
-
-class TimedEnv:
-    """The runner's env, stamping each observation with the sim time it was taken at."""
-
-    def __init__(self, env) -> None:
-        self.env = env
-
-    def __getattr__(self, name: str):
-        return getattr(self.env, name)
-
-    def observe(self) -> dict:
-        return {**self.env.observe(), "time": self.env.data.time}
-
-
-class RecordedChunks:
-    """A chunk policy that serves one recorded episode: frames k..k+31 for an observation at k / fps."""
-
-    representation = "ee_abs"
-
-    def __init__(self, env, executed: np.ndarray) -> None:
-        self.env, self.executed = env, executed
-        self.actions = np.empty((0, executed.shape[1]))
-
-    def reset(self, seed: int | None = None) -> None:
-        """Integrate the executed actions from this reset's hand targets; afterwards hold the last
-        absolute targets (hands, head, grippers), the base and torso still."""
-        actions = replay.executed_as(self.executed, self.env.controller.ee_targets, self.representation)
-        tail = np.repeat(self.env.hold_action()[None], CHUNK, axis=0)
-        held = cv.EE_ACTION_SLICES["torso"].stop
-        tail[:, held:] = actions[-1, held:]
-        self.actions = np.concatenate([actions, tail])
-
-    def __call__(self, observation: dict) -> np.ndarray:
-        k = round(observation["time"] * cv.CONTROL_HZ)
-        return self.actions[np.minimum(np.arange(k, k + CHUNK), len(self.actions) - 1)]
 
 
 def main() -> None:
@@ -92,12 +55,14 @@ def main() -> None:
                 stream = RTGActionStream(RTGConfig(), "ee_abs")
                 runner = AsyncRunner(TimedEnv(env), policy, stream, latency=latency)
                 recorded = len(episode["executed"]) / cv.CONTROL_HZ
-                result = runner.run_episode(seed=episode["seed"], max_seconds=recorded + replay.SETTLE_SECONDS)
+                result = runner.run_episode(seed=episode["seed"],
+                                            max_seconds=recorded + replay.SETTLE_SECONDS)
                 trials.append({"episode": e, "seed": episode["seed"], "success": result.success,
                                "sim_seconds": result.sim_seconds, "recorded_seconds": recorded})
-            rows[f"{latency:g}"] = {"success": sum(t["success"] for t in trials), "trials": trials}
-            print(f"{task}, latency {latency * 1000:.0f} ms: {sum(t['success'] for t in trials)}/{len(trials)} "
-                  "demonstrations succeed replayed through the async runner and RTG")
+            success = sum(t["success"] for t in trials)
+            rows[f"{latency:g}"] = {"success": success, "trials": trials}
+            print(f"{task}, latency {latency * 1000:.0f} ms: {success}/{len(trials)} demonstrations "
+                  "succeed replayed through the async runner and RTG")
     finally:
         env.close()
     args.output.parent.mkdir(parents=True, exist_ok=True)

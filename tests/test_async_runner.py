@@ -24,6 +24,7 @@ from lerobot_policy_duocore.rtg.action_space import default_velocity_limits  # n
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
 from lerobot_policy_duocore.sim import async_runner  # noqa: E402
 from lerobot_policy_duocore.sim.async_runner import AsyncRunner, make_runner_env  # noqa: E402
+from lerobot_policy_duocore.sim.recorded_chunks import TimedEnv  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 STEP = 0.004  # m per 50 ms step along the left hand's own z axis (forward)
@@ -122,19 +123,6 @@ def test_injected_latency_and_the_tick_deltas_add_up(env):
     assert moved == pytest.approx(STEP * 20 * 2.0, rel=0.1)
 
 
-class TimedObservations:
-    """The runner's env, stamping each observation with the sim time it was taken at."""
-
-    def __init__(self, env):
-        self.env = env
-
-    def __getattr__(self, name: str):
-        return getattr(self.env, name)
-
-    def observe(self) -> dict:
-        return {**self.env.observe(), "time": self.env.data.time}
-
-
 class RampPolicy:
     """Absolute hand targets along a ramp in time: frame k's action moves the left hand to
     x0 + SPEED * k / fps (a recorded trajectory, indexed by the frame it was commanded at)."""
@@ -169,7 +157,7 @@ def test_a_chunk_step_is_reached_when_env_step_reaches_its_recorded_action():
         for k in range(30):
             env.step(policy.frame_action(k))
         stepped = env.controller.ee_targets["left"][0]
-        runner = AsyncRunner(TimedObservations(env), policy, RTGActionStream(RTGConfig(), "ee_abs"), latency=0.1)
+        runner = AsyncRunner(TimedEnv(env), policy, RTGActionStream(RTGConfig(), "ee_abs"), latency=0.1)
         runner.run_episode(seed=0, max_seconds=30 / cv.CONTROL_HZ)
         ran = env.controller.ee_targets["left"][0]
     finally:
