@@ -14,10 +14,10 @@ every 50 ms (`AstribotEnv.evaluate`).
 
 Timing of a chunk's steps: a recorded action is the target its 50 ms step reaches at the step's end
 (`env.step` moves toward it over the step), so the action of the frame observed at t is reached at
-t + 1 / fps. The executors place a chunk's step i at observation_time + i / fps; the runner runs them
-on a clock one control step behind the sim's, so that step i is reached at
-observation_time + (i + 1) / fps, as in the demonstrations (on the sim's clock the hands ran a step
-ahead of the base at every chunk, and a closed loop that observes them ahead gains a step each time).
+t + 1 / fps. The executors place a chunk's step i at its stamp + i / fps; the runner stamps a chunk
+observed at t with t + 1 / fps, so that step i is reached at t + (i + 1) / fps, as in the
+demonstrations (stamped t, the hands ran a step ahead of the base at every chunk, and a closed loop
+that observes them ahead gains a step each time).
 
     astribot-async-run --policy outputs/train/.../pretrained_model --task ThrowToy --episodes 5
         [--latency 0.12] [--executor rtg] [--record-chunks stream.npz] [--output results.json]
@@ -151,7 +151,7 @@ class AsyncRunner:
         hold = env.hold_action()
         issued: list[np.ndarray] = []
         executor = stream.executor
-        lag = 1.0 / stream.fps  # the executors' clock runs a control step behind (module docstring)
+        step = 1.0 / stream.fps  # a chunk's step i is reached at observation + (i + 1) * step (docstring)
         rtg = executor.rtg if isinstance(executor, RTGExecutor) else None
         if rtg is not None:
             rtg.fixed_processing_time = None if self.latency is None else rtg.config.processing_time
@@ -171,7 +171,7 @@ class AsyncRunner:
                     if pending.future.done() or (self.latency is not None and elapsed >= self.latency - 1e-9):
                         chunk, latency = pending.future.result()  # an injected latency waits for a slow policy
                         if elapsed >= latency - 1e-9:
-                            stream.add_chunk(chunk, pending.observation_time, t - lag)
+                            stream.add_chunk(chunk, pending.observation_time + step, t)
                             if record:
                                 chunks.append(np.asarray(chunk, dtype=np.float64))
                                 observed_at.append(pending.observation_time)
@@ -179,15 +179,15 @@ class AsyncRunner:
                             latencies.append(elapsed)
                             pending = None
                 if (pending is None and t >= last_request + self.period - 1e-9
-                        and (not stream.started or executor.wants_observation(t - lag))):
+                        and (not stream.started or executor.wants_observation(t))):
                     observation = env.observe()
                     observations += 1
                     pending = _Inference(t, worker.submit(self._infer, observation), time.perf_counter())
                     last_request = t
-                action = stream.action(t + TICK_DT - lag) if stream.started else hold
+                action = stream.action(t + TICK_DT) if stream.started else hold
                 if stream.started:
                     issued.append(stream.issued)
-                paused += not stream.started or executor.paused(t - lag)
+                paused += not stream.started or executor.paused(t)
                 env.actuate(action, TICK_STEPS)
                 physics += TICK_STEPS
                 t = physics * cv.PHYSICS_DT
