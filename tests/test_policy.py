@@ -21,6 +21,7 @@ from lerobot.processor import TransitionKey, create_transition  # noqa: E402
 
 from astribot_gym import conventions as cv  # noqa: E402
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig  # noqa: E402
+from lerobot_policy_duocore.fourier_features import fourier_features, fourier_width  # noqa: E402
 from lerobot_policy_duocore.modeling_duocore import DuoCorePolicy  # noqa: E402
 from lerobot_policy_duocore.rtg.config import RTGConfig  # noqa: E402
 from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep  # noqa: E402
@@ -116,6 +117,8 @@ def test_config_rejects_bad_values():
         DuoCoreConfig(device="cpu", inference_scheduler="Euler")
     with pytest.raises(ValueError, match="prediction_type"):
         DuoCoreConfig(device="cpu", prediction_type="v_prediction")
+    with pytest.raises(ValueError, match="input_frequencies"):
+        DuoCoreConfig(device="cpu", input_frequencies=-1)
     config = DuoCoreConfig(device="cpu", input_features={}, output_features={})
     with pytest.raises(ValueError, match="camera"):
         config.validate_features()
@@ -246,8 +249,18 @@ def test_base_loss_weight_weighs_the_base_commands_error(tiny_dataset):
         DuoCoreConfig(device="cpu", base_loss_weight=0.0)
 
 
-def test_checkpoint_reloads_to_identical_outputs(tiny_dataset, tmp_path):
-    policy, pre, post, dataset = from_dataset(tiny_dataset)
+def test_fourier_features_are_the_entries_then_their_sines_and_cosines_at_octaves():
+    x = torch.tensor([[0.25, -0.5]])
+    angles = torch.pi * torch.tensor([0.25, 0.5, -0.5, -1.0])  # entry-major: x_0 at k = 0, 1, then x_1
+    expected = torch.cat([x, angles.sin()[None], angles.cos()[None]], dim=-1)
+    torch.testing.assert_close(fourier_features(x, 2), expected)
+    assert fourier_features(x, 0) is x
+    assert fourier_features(x, 2).shape[-1] == fourier_width(2, 2) == 10
+
+
+@pytest.mark.parametrize("overrides", [{}, {"input_frequencies": 3}], ids=["linear", "fourier"])
+def test_checkpoint_reloads_to_identical_outputs(tiny_dataset, tmp_path, overrides):
+    policy, pre, post, dataset = from_dataset(tiny_dataset, **overrides)
     policy.eval()
     batch = pre(first_batch(dataset, batch_size=2))
     noise = torch.randn(2, 32, 29, generator=torch.Generator().manual_seed(1))

@@ -140,6 +140,9 @@ class DuoCoreConfig(PreTrainedConfig):
             cabinet, `benchmarks/base_feedback_fit.py`) the policy's base command followed the cabinet's
             distance with a gain of 0.58 /s unweighted (run `state_v22`) and 0.99 /s weighted 10x
             (`state_v23`), where the labels' is 1.5 /s.
+        input_frequencies: K > 0 embeds every entry of the state, object state and object offsets as its
+            Fourier features at K octaves before its token's linear layer (`fourier_features`), so that the
+            policy can resolve a centimetre in an entry that spans a metre; 0: the entries as they are.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -179,6 +182,7 @@ class DuoCoreConfig(PreTrainedConfig):
     hand_noise: float = 0.0
     object_offsets: list[str] = field(default_factory=list)
     base_loss_weight: float = 1.0
+    input_frequencies: int = 0
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -244,6 +248,8 @@ class DuoCoreConfig(PreTrainedConfig):
             raise ValueError("hand_noise displaces the hands that relative_ee anchors its targets on: set relative_ee")
         if not self.base_loss_weight > 0:
             raise ValueError(f"base_loss_weight must be > 0, got {self.base_loss_weight}")
+        if self.input_frequencies < 0:
+            raise ValueError(f"input_frequencies must be >= 0 (octaves), got {self.input_frequencies}")
         if self.n_obs_steps != 1:
             raise ValueError("DuoCore-WB conditions on the current observation only: n_obs_steps must be 1")
         if not 1 <= self.n_action_steps <= self.chunk_size:

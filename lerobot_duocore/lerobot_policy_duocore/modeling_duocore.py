@@ -23,6 +23,7 @@ from astribot_gym.conventions import (
 from lerobot_policy_duocore.action_targets import ActionTargets
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
+from lerobot_policy_duocore.fourier_features import fourier_features, fourier_width
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
 from lerobot_policy_duocore.object_offsets import OBS_OBJECT_OFFSETS, ObjectOffsets, offset_range, position_entries
@@ -33,10 +34,12 @@ class ConditionEncoder(nn.Module):
     """Camera images, state, object state and object offsets (whichever the config uses) -> condition
     tokens (B, N, dim).
 
-    tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s s + m_s] + [W_e e + m_e] + [W_d d + m_d],
+    tokens = [ImageTokenizer(image_c) + P_c for each camera c] + [W_s phi(s) + m_s] + [W_e phi(e) + m_e]
+             + [W_d phi(d) + m_d],
     where P_c is camera c's learnable (cells x dim) positional table, m_s, m_e and m_d the state's, the object
     state's and the offsets' modality embeddings, s the state without its `state_exclude` entries, d the
-    objects' positions relative to the hands (`object_offsets`, in the batch as `observation.object_offsets`);
+    objects' positions relative to the hands (`object_offsets`, in the batch as `observation.object_offsets`),
+    phi the identity or, with `input_frequencies`, the entries' Fourier features (`fourier_features`);
     then a pre-norm transformer encoder and a final LayerNorm.
     """
 
@@ -60,7 +63,10 @@ class ConditionEncoder(nn.Module):
         self.register_buffer("state_indices", None if kept is None else torch.tensor(kept), persistent=False)
         if kept is not None:
             sizes[OBS_STATE] = len(kept)
-        self.vector_in = nn.ModuleList(nn.Linear(sizes[key], dim) for key in self.vectors)
+        self.frequencies = config.input_frequencies
+        self.vector_in = nn.ModuleList(
+            nn.Linear(fourier_width(sizes[key], self.frequencies), dim) for key in self.vectors
+        )
         self.vector_embedding = nn.Parameter(torch.randn(len(self.vectors), dim) * 0.02)
         layer = nn.TransformerEncoderLayer(
             dim,
@@ -87,7 +93,7 @@ class ConditionEncoder(nn.Module):
             vector = batch[key]
             if key == OBS_STATE and self.state_indices is not None:
                 vector = vector.index_select(1, self.state_indices)
-            tokens.append((linear(vector) + self.vector_embedding[i])[:, None])
+            tokens.append((linear(fourier_features(vector, self.frequencies)) + self.vector_embedding[i])[:, None])
         return torch.cat(tokens, dim=1)
 
     def forward(self, batch: dict[str, Tensor]) -> Tensor:
