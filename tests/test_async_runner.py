@@ -219,3 +219,15 @@ def test_checkpoint_runs_through_the_cli_and_its_stream_feeds_rtg_compare(tiny_d
                        "--executor", "ensemble", "--output", str(out)])
     baseline = json.loads(out.read_text())
     assert baseline["executor"] == "ensemble" and baseline["episodes"][0]["chunks"] >= 3, baseline["episodes"][0]
+
+
+def test_an_episode_result_says_why_it_failed_as_the_bench_does():
+    fields = dict(seed=0, sim_seconds=40.0, wall_seconds=1.0, chunks=1, observations=1, latency_mean=0.1,
+                  latency_max=0.1, paused_seconds=0.0, dropped_chunks=0, solver_fallbacks=0, max_velocity=0.0,
+                  rms_jerk=0.0)
+    info = {"subtasks": {"store": "failed", "close_door": "pending"},
+            "conditions": {"store": {"inside": False, "released": True, "timed_out": True}}}
+    failed = async_runner.EpisodeResult(success=False, info=info, **fields)
+    assert failed.failure == "store: timed out (not met: inside)"
+    assert failed.summary()["failure"] == "store: timed out (not met: inside)"
+    assert async_runner.EpisodeResult(success=True, info=info, **fields).failure is None

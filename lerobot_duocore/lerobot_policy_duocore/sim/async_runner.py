@@ -46,6 +46,7 @@ import numpy as np
 
 import astribot_gym  # noqa: F401  (registers Astribot/* ids)
 from astribot_gym import conventions as cv
+from astribot_gym.bench.outcome import failure_reason
 from astribot_gym.tasks import TASKS
 from astribot_gym.wbc import WholeBodyIKConfig
 from lerobot_policy_duocore.execution.action_stream import ActionStream
@@ -95,8 +96,17 @@ class EpisodeResult:
     recording: RecordedChunkSource | None = field(default=None, repr=False)
     info: dict = field(default_factory=dict, repr=False)  # the env's info at the last evaluation
 
+    @property
+    def failure(self) -> str | None:
+        """Why the episode failed, as `astribot-bench` says it ("store: timed out (not met: ...)"); None on
+        success or without the env's info."""
+        if self.success or "subtasks" not in self.info:
+            return None
+        failed, reason = failure_reason(dict(self.info["subtasks"]), self.info["conditions"])
+        return f"{failed}: {reason}" if failed else reason
+
     def summary(self) -> dict:
-        return {k: v for k, v in asdict(self).items() if k not in ("recording", "info")}
+        return {**{k: v for k, v in asdict(self).items() if k not in ("recording", "info")}, "failure": self.failure}
 
 
 @dataclass
@@ -277,7 +287,7 @@ def run(args: argparse.Namespace) -> list[EpisodeResult]:
             record = args.record_chunks is not None and i == 0
             result = runner.run_episode(args.seed + i, args.max_seconds, record=record)
             results.append(result)
-            print(f"episode {i} (seed {result.seed}): {'success' if result.success else 'failure'}, "
+            print(f"episode {i} (seed {result.seed}): {'success' if result.success else f'failure ({result.failure})'}, "
                   f"{result.sim_seconds:.1f} s sim in {result.wall_seconds:.1f} s, {result.chunks} chunks, "
                   f"latency {result.latency_mean * 1e3:.0f} ms mean / {result.latency_max * 1e3:.0f} ms max, "
                   f"{result.observations} observations rendered, paused {result.paused_seconds:.2f} s",
