@@ -23,8 +23,8 @@ from astribot_gym.conventions import (
 from lerobot_policy_duocore.action_targets import ActionTargets
 from lerobot_policy_duocore.configuration_duocore import DuoCoreConfig
 from lerobot_policy_duocore.denoiser import ActionDenoiser
-from lerobot_policy_duocore.fourier_features import fourier_features, fourier_width
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
+from lerobot_policy_duocore.fourier_features import fourier_features, fourier_width
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
 from lerobot_policy_duocore.object_offsets import OBS_OBJECT_OFFSETS, ObjectOffsets, offset_range, position_entries
 from lerobot_policy_duocore.relative_chunks import STAT_KEYS, RelativeEEChunks, relative_range, scale_by_stats
@@ -93,7 +93,8 @@ class ConditionEncoder(nn.Module):
             vector = batch[key]
             if key == OBS_STATE and self.state_indices is not None:
                 vector = vector.index_select(1, self.state_indices)
-            tokens.append((linear(fourier_features(vector, self.frequencies)) + self.vector_embedding[i])[:, None])
+            token = linear(fourier_features(vector, self.frequencies)) + self.vector_embedding[i]
+            tokens.append(token[:, None])
         return torch.cat(tokens, dim=1)
 
     def forward(self, batch: dict[str, Tensor]) -> Tensor:

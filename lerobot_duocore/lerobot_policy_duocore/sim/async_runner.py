@@ -106,7 +106,8 @@ class EpisodeResult:
         return f"{failed}: {reason}" if failed else reason
 
     def summary(self) -> dict:
-        return {**{k: v for k, v in asdict(self).items() if k not in ("recording", "info")}, "failure": self.failure}
+        fields = {k: v for k, v in asdict(self).items() if k not in ("recording", "info")}
+        return {**fields, "failure": self.failure}
 
 
 @dataclass
@@ -287,7 +288,8 @@ def run(args: argparse.Namespace) -> list[EpisodeResult]:
             record = args.record_chunks is not None and i == 0
             result = runner.run_episode(args.seed + i, args.max_seconds, record=record)
             results.append(result)
-            print(f"episode {i} (seed {result.seed}): {'success' if result.success else f'failure ({result.failure})'}, "
+            outcome = "success" if result.success else f"failure ({result.failure})"
+            print(f"episode {i} (seed {result.seed}): {outcome}, "
                   f"{result.sim_seconds:.1f} s sim in {result.wall_seconds:.1f} s, {result.chunks} chunks, "
                   f"latency {result.latency_mean * 1e3:.0f} ms mean / {result.latency_max * 1e3:.0f} ms max, "
                   f"{result.observations} observations rendered, paused {result.paused_seconds:.2f} s",
