@@ -76,6 +76,54 @@ def test_policy_sensitivity_benchmark_on_the_shipped_checkpoint(tiny_dataset, tm
     assert bad.returncode != 0 and "['toy_height'] are in neither input" in bad.stderr
 
 
+def test_policy_fit_benchmark_finds_the_shipped_policy_close_to_its_demonstrations(tiny_dataset, tmp_path):
+    """The shipped ThrowToy policy, sampled on frames of demonstrations of its training seeds (0 and 1),
+    reproduces their labelled chunks: its first hand targets within centimetres, its gripper commands
+    within a tenth, 16 steps on far closer than holding the hands still; more episodes than the dataset
+    holds are refused by name."""
+    out = tmp_path / "fit.json"
+    script = str(ROOT / "benchmarks" / "policy_fit.py")
+    common = ["--policy.path", str(ROOT / "benchmarks" / "checkpoints" / "ThrowToy-state"), "--dataset",
+              str(tiny_dataset), "--stride", "8", "--output", str(out)]
+    subprocess.run([sys.executable, script, *common, "--steps", "0", "16"], check=True, capture_output=True,
+                   timeout=300)
+    (result,) = json.loads(out.read_text()).values()
+    assert result["column"] == "action.ee_abs" and result["steps"] == [0, 16] and result["frames"] > 20
+    groups = result["groups"]
+    assert set(groups) == {"left hand (cm)", "right hand (cm)", "grippers", "base", "left hand held (cm)",
+                           "right hand held (cm)"}
+    assert max(groups["left hand (cm)"]["median"] + groups["right hand (cm)"]["median"]) < 3.0
+    assert groups["grippers"]["median"][0] < 0.1
+    for arm in ("left", "right"):  # 16 steps on, its targets are far closer to the labels than standing still
+        assert groups[f"{arm} hand (cm)"]["median"][1] < 0.5 * groups[f"{arm} hand held (cm)"]["median"][1]
+    bad = subprocess.run([sys.executable, script, *common, "--episodes", "3"], capture_output=True, text=True,
+                         timeout=300)
+    assert bad.returncode != 0 and "has 2 episodes, not 3" in bad.stderr, bad.stderr[-500:]
+
+
+def test_rollout_vs_demo_logs_the_policy_beside_its_demonstration(tiny_dataset, tmp_path):
+    """The shipped ThrowToy policy on demonstration 0's seed, beside that demonstration replayed through
+    the same runner: both logged every 50 ms from the start (the replay succeeds, both grip the toy),
+    each chunk's first targets with the observed hands, a figure written; an unknown body is refused."""
+    out = tmp_path / "rollout.json"
+    script = str(ROOT / "benchmarks" / "rollout_vs_demo.py")
+    common = ["--policy.path", str(ROOT / "benchmarks" / "checkpoints" / "ThrowToy-state"), "--dataset",
+              str(tiny_dataset), "--output", str(out)]
+    run = subprocess.run([sys.executable, script, *common, "--body", "toy"], capture_output=True, text=True,
+                         timeout=600)
+    assert run.returncode == 0, run.stderr[-1000:]
+    log = json.loads(out.read_text())
+    demo, policy = log["demonstration"], log["policy"]
+    assert demo["success"] and out.with_suffix(".png").is_file()
+    for part in (demo, policy):
+        assert part["rows"][0]["t"] == pytest.approx(0.05, abs=0.005) and len(part["rows"]) > 40
+        assert any(r["pads_right"] == 2 or r["pads_left"] == 2 for r in part["rows"])
+    assert len(policy["chunks"]) > 20 and all(len(c["target_right"]) == 3 for c in policy["chunks"])
+    bad = subprocess.run([sys.executable, script, *common, "--body", "teddy"], capture_output=True, text=True,
+                         timeout=600)
+    assert bad.returncode != 0 and "has no body 'teddy'" in bad.stderr, bad.stderr[-500:]
+
+
 def test_grasp_tolerance_refuses_a_closure_outside_0_to_1(tmp_path):
     run = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "grasp_tolerance.py"), "--closure", "1.5",
                           "--output", str(tmp_path / "g.json")], capture_output=True, text=True, timeout=120)

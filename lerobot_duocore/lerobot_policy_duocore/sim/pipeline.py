@@ -189,6 +189,11 @@ def train_stage(args: argparse.Namespace, dataset: Path, repo_id: str, run_dir: 
             "steps": last_step(out), "seconds_this_run": round(seconds, 1), "loss_curve": curve}
 
 
+def _loss(value: float | None) -> str:
+    """A logged loss at lerobot-train's precision (it logs 3 decimals): 0.0004 logs as 0.000, not 0.0."""
+    return "unknown" if value is None else f"{value:.3f}"
+
+
 def loss_curve(log: Path) -> list[tuple[float, float]]:
     """(step, loss) from lerobot-train's log lines ("step:1K ... loss:0.123"); the step is taken from
     the progress bar's exact count before the line where there is one (the log rounds it to "1K")."""
@@ -263,7 +268,7 @@ def _markdown(report: dict[str, Any], table: str) -> str:
             f"- dataset: {d['root']} ({d['episodes']} demonstrations, {d['frames']} frames); trained on the first "
             f"{report['training_episodes']} of them, {report['training_dataset']}\n"
             f"- training: {t['steps']} steps ({t['seconds_this_run']} s in the last run), final loss "
-            f"{report['final_loss']}; curve: loss.png\n- checkpoint: {t['checkpoint']}\n"
+            f"{_loss(report['final_loss'])}; curve: loss.png\n- checkpoint: {t['checkpoint']}\n"
             f"- success: {overall['k']}/{overall['n']} end to end\n\n"
             + table.split("\n\n", 2)[-1])
 

@@ -1,0 +1,138 @@
+"""Open-loop fit: how closely a trained chunk policy reproduces its own training chunks.
+
+A policy that cannot replay the demonstrations it was trained on will not solve their seeds in closed
+loop, whatever else is right. On every `--stride`-th frame of the first `--episodes` episodes of its
+training dataset, the checkpoint's own pipeline (the saved preprocessor, `predict_action_chunk` with
+seeded noise, the saved unnormalizer) samples a chunk a_{k..k+T-1}, compared with the label chunk of the
+policy's action column (`action.ee_abs` for `ee_abs`, ...), gathered as training gathers it: frames k to
+k + T - 1, the episode's last frame repeated past its end. Printed per chunk step (`--steps`): each
+hand's position error |a - label| (cm; the first three entries of its pose block), the grippers' and
+the base command's largest entry error, as median and 90th percentile over the frames. For absolute
+targets (`ee_abs`) the same is printed for holding still, each step's hand target the observed hand
+position: the scale of how far the labels move from where the hands are. Writes
+benchmarks/results/policy_fit.json (one entry per checkpoint).
+
+    python benchmarks/policy_fit.py --policy.path outputs/pipeline/StoreCatFood/overfit5/train/checkpoints/last/pretrained_model \
+        --dataset outputs/pipeline/StoreCatFood/dataset_64px_state --episodes 5
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+import torch
+from lerobot.datasets.lerobot_dataset import LeRobotDataset
+from torch.utils.data import DataLoader, Subset
+
+from astribot_gym import conventions as cv
+from lerobot_policy_duocore.action_targets import episode_last_frames, read_columns
+from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
+
+RESULTS = Path(__file__).resolve().parent / "results" / "policy_fit.json"
+
+
+def label_chunks(actions: np.ndarray, episode_index: np.ndarray, frames: np.ndarray,
+                 horizon: int) -> np.ndarray:
+    """(F, horizon, A) label chunks of global `frames`: frame k's chunk holds frames k..k+horizon-1,
+    clamped at the episode's last frame (LeRobot's padding)."""
+    last = episode_last_frames(episode_index)[frames]
+    index = np.minimum(frames[:, None] + np.arange(horizon)[None], last[:, None])
+    return actions[index]
+
+
+def groups(action_dim: int) -> dict[str, tuple[slice, str]]:
+    """The action groups reported, (entries, kind): hand positions as a norm (cm), the rest as their
+    largest entry."""
+    if action_dim == len(cv.EE_ACTION_NAMES):
+        slices = cv.EE_ACTION_SLICES
+        hands = {f"{arm} hand (cm)": (slice(slices[f"ee_{arm}"].start, slices[f"ee_{arm}"].start + 3), "norm")
+                 for arm in cv.ARMS}
+    elif action_dim == len(cv.JOINT_ACTION_NAMES):
+        slices = cv.JOINT_ACTION_SLICES
+        hands = {f"{arm} arm (rad)": (slices[f"arm_{arm}"], "max") for arm in cv.ARMS}
+    else:
+        raise SystemExit(f"the policy's actions have {action_dim} entries: not an Astribot action "
+                         f"({len(cv.EE_ACTION_NAMES)} or {len(cv.JOINT_ACTION_NAMES)})")
+    return {**hands, "grippers": (slices["gripper"], "max"), "base": (slices["base"], "max")}
+
+
+def errors(predicted: np.ndarray, label: np.ndarray, entries: slice, kind: str) -> np.ndarray:
+    """(F, T) error of one group: the position norm in cm, or the largest absolute entry error."""
+    difference = predicted[..., entries] - label[..., entries]
+    if kind == "norm":
+        return np.linalg.norm(difference, axis=-1) * 100
+    return np.abs(difference).max(axis=-1)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--policy.path", dest="policy_path", type=Path, required=True)
+    parser.add_argument("--dataset", type=Path, required=True, help="the LeRobotDataset folder it trained on")
+    parser.add_argument("--episodes", type=int, default=2, help="the first N episodes")
+    parser.add_argument("--stride", type=int, default=10, help="every n-th frame")
+    parser.add_argument("--steps", type=int, nargs="+", default=[0, 8, 16, 31], help="chunk steps reported")
+    parser.add_argument("--batch-size", type=int, default=32)
+    parser.add_argument("--seed", type=int, default=0, help="seeds the sampling noise")
+    parser.add_argument("--output", type=Path, default=RESULTS)
+    args = parser.parse_args()
+    if args.episodes < 1 or args.stride < 1:
+        parser.error("--episodes and --stride must be at least 1")
+
+    policy = LeRobotChunkPolicy.from_pretrained(args.policy_path, device="cpu")
+    config = policy.policy.config
+    horizon = config.chunk_size
+    if any(not 0 <= s < horizon for s in args.steps):
+        parser.error(f"--steps must lie in [0, {horizon - 1}] (the policy's chunk size is {horizon})")
+    column = config.action_column
+    features = json.loads((args.dataset / "meta" / "info.json").read_text())["features"]
+    if column not in features:
+        raise SystemExit(f"{args.dataset} has no {column!r} column (the {config.action_representation} "
+                         f"policy's labels); its columns: {sorted(features)}")
+    data = read_columns(args.dataset, [column, "episode_index", "observation.state"])
+    available = int(data["episode_index"].max()) + 1
+    if args.episodes > available:
+        raise SystemExit(f"{args.dataset} has {available} episodes, not {args.episodes}")
+    frames = np.flatnonzero(data["episode_index"] < args.episodes)[:: args.stride]
+    labels = label_chunks(data[column], data["episode_index"], frames, horizon)
+
+    dataset = LeRobotDataset("astribot/policy-fit", root=args.dataset, episodes=list(range(args.episodes)))
+    position = {int(i): n for n, i in enumerate(dataset.hf_dataset["index"])}  # global frame -> item
+    loader = DataLoader(Subset(dataset, [position[int(f)] for f in frames]), batch_size=args.batch_size)
+    torch.manual_seed(args.seed)
+    predicted = []
+    with torch.no_grad():
+        for batch in loader:
+            chunk = policy.policy.predict_action_chunk(policy.preprocessor(batch))
+            predicted.append(policy.unnormalize(chunk).double().cpu().numpy())
+    predicted = np.concatenate(predicted)
+
+    report = {"dataset": str(args.dataset), "column": column, "episodes": args.episodes,
+              "frames": len(frames), "steps": args.steps, "groups": {}}
+    print(f"{args.policy_path}: {len(frames)} frames of episodes 0-{args.episodes - 1}, {column}, "
+          "median / 90th percentile of |policy - label| at chunk steps " + ", ".join(map(str, args.steps)))
+    rows = {name: errors(predicted, labels, entries, kind)
+            for name, (entries, kind) in groups(predicted.shape[-1]).items()}
+    if config.action_representation == "ee_abs":
+        held = np.repeat(labels[:, :1], horizon, axis=1)  # everything else as labelled
+        for arm in cv.ARMS:
+            block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+            observed = data["observation.state"][frames][:, cv.STATE_SLICES[f"ee_{arm}"]][:, :3]
+            held[:, :, block.start : block.start + 3] = observed[:, None]
+            rows[f"{arm} hand held (cm)"] = errors(held, labels, slice(block.start, block.start + 3), "norm")
+    for name, error in rows.items():
+        error = error[:, args.steps]
+        median, p90 = np.median(error, axis=0), np.percentile(error, 90, axis=0)
+        report["groups"][name] = {"median": median.round(4).tolist(), "p90": p90.round(4).tolist()}
+        print(f"  {name:<20} " + "  ".join(f"{m:7.3f} / {p:7.3f}" for m, p in zip(median, p90, strict=True)))
+    payload = json.loads(args.output.read_text()) if args.output.exists() else {}
+    payload[str(args.policy_path)] = report
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text(json.dumps(payload, indent=2) + "\n")
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()
