@@ -258,6 +258,38 @@ def test_fourier_features_are_the_entries_then_their_sines_and_cosines_at_octave
     assert fourier_features(x, 2).shape[-1] == fourier_width(2, 2) == 10
 
 
+def test_input_range_floor_widens_nearly_constant_inputs_for_preprocessor_and_policy(tiny_dataset):
+    """Every state and object-state entry is normalized with a range of at least the floor, about its
+    centre, by the preprocessor and by the policy's own object offsets alike; wider entries and the
+    actions keep the dataset's ranges. A state 0.1 beyond an entry's recorded maximum stays within
+    2 x 0.1 / floor of 1 in normalized units."""
+    floor = 0.5
+
+    def as_array(value) -> np.ndarray:
+        return np.asarray(torch.as_tensor(value).cpu(), dtype=np.float64)
+
+    policy, pre, _, dataset = from_dataset(tiny_dataset, use_environment_state=True, object_offsets=["toy"],
+                                           input_range_floor=floor)
+    raw = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset).stats
+    (normalize,) = [s for s in pre.steps if type(s).__name__ == "NormalizerProcessorStep"]
+    for key in ("observation.state", "observation.environment_state"):
+        low, high = (as_array(raw[key][k]) for k in ("min", "max"))
+        got_low, got_high = (as_array(normalize.stats[key][k]) for k in ("min", "max"))
+        np.testing.assert_allclose(got_high - got_low, np.maximum(high - low, floor), atol=1e-6)
+        np.testing.assert_allclose(got_high + got_low, high + low, atol=1e-6)
+        if key == "observation.state":  # both kinds of entry are tested
+            assert (high - low < floor).any() and (high - low > floor).any()
+    hands = cv.STATE_SLICES["ee_left"].start + np.arange(3)
+    np.testing.assert_allclose(as_array(policy.offsets.state_min[:3]),
+                               as_array(normalize.stats["observation.state"]["min"])[hands], atol=1e-6)
+    np.testing.assert_allclose(as_array(normalize.stats["action"]["min"]), as_array(raw["action"]["min"]), atol=1e-6)
+    state = torch.as_tensor(np.asarray(raw["observation.state"]["max"]) + 0.1, dtype=torch.float32)[None]
+    batch = pre({**first_batch(dataset, batch_size=1), "observation.state": state})
+    assert batch["observation.state"].abs().max() <= 1 + 2 * 0.1 / floor + 1e-4
+    with pytest.raises(ValueError, match="input_range_floor"):
+        DuoCoreConfig(device="cpu", input_range_floor=-0.1)
+
+
 @pytest.mark.parametrize("overrides", [{}, {"input_frequencies": 3}], ids=["linear", "fourier"])
 def test_checkpoint_reloads_to_identical_outputs(tiny_dataset, tmp_path, overrides):
     policy, pre, post, dataset = from_dataset(tiny_dataset, **overrides)

@@ -143,6 +143,10 @@ class DuoCoreConfig(PreTrainedConfig):
         input_frequencies: K > 0 embeds every entry of the state, object state and object offsets as its
             Fourier features at K octaves before its token's linear layer (`fourier_features`), so that the
             policy can resolve a centimetre in an entry that spans a metre; 0: the entries as they are.
+        input_range_floor: the least range (the entries' own units: m, rad, rotation-matrix entries) the
+            state and the object state are min-max normalized with: an entry the demonstrations hold
+            nearly constant is widened about its centre to it, so that a deviation a little beyond the
+            demonstrations' stays a small input (`input_ranges.py`); 0: the dataset's ranges.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -183,6 +187,7 @@ class DuoCoreConfig(PreTrainedConfig):
     object_offsets: list[str] = field(default_factory=list)
     base_loss_weight: float = 1.0
     input_frequencies: int = 0
+    input_range_floor: float = 0.0
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -250,6 +255,8 @@ class DuoCoreConfig(PreTrainedConfig):
             raise ValueError(f"base_loss_weight must be > 0, got {self.base_loss_weight}")
         if self.input_frequencies < 0:
             raise ValueError(f"input_frequencies must be >= 0 (octaves), got {self.input_frequencies}")
+        if not self.input_range_floor >= 0:
+            raise ValueError(f"input_range_floor must be >= 0 (the entries' units), got {self.input_range_floor}")
         if self.n_obs_steps != 1:
             raise ValueError("DuoCore-WB conditions on the current observation only: n_obs_steps must be 1")
         if not 1 <= self.n_action_steps <= self.chunk_size:

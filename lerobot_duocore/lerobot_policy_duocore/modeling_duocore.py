@@ -26,6 +26,7 @@ from lerobot_policy_duocore.denoiser import ActionDenoiser
 from lerobot_policy_duocore.execution.action_stream import RTGActionStream
 from lerobot_policy_duocore.fourier_features import fourier_features, fourier_width
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
+from lerobot_policy_duocore.input_ranges import floor_ranges
 from lerobot_policy_duocore.object_offsets import OBS_OBJECT_OFFSETS, ObjectOffsets, offset_range, position_entries
 from lerobot_policy_duocore.relative_chunks import STAT_KEYS, RelativeEEChunks, relative_range, scale_by_stats
 
@@ -200,6 +201,8 @@ class DuoCorePolicy(PreTrainedPolicy):
         super().__init__(config)
         config.validate_features()
         self.config = config
+        if dataset_stats is not None:  # normalized as the preprocessor normalizes (`input_ranges.py`)
+            dataset_stats = floor_ranges(dataset_stats, (OBS_STATE, OBS_ENV_STATE), config.input_range_floor)
         self.model = DuoCoreModel(config)
         action_stats = (dataset_stats or {}).get(config.action_column, {})
         for key in STAT_KEYS:
