@@ -26,6 +26,7 @@ from astribot_gym import conventions as cv
 from astribot_gym.recording import EXECUTED
 from lerobot_policy_duocore.action_targets import read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
+from results_file import merge_entry  # benchmarks/results_file.py, beside this script
 
 RESULTS = Path(__file__).resolve().parent / "results" / "base_feedback_fit.json"
 STATE, ENV = "observation.state", "observation.environment_state"
@@ -83,10 +84,7 @@ def main() -> None:
     for who in ("label", "policy"):
         print(f"  {who:<7} gain {result[who]['gain']:+.2f} /s  bias {result[who]['bias']:+.4f}")
     print(f"  rms(policy - label) {result['rms_error']:.4f}, label std {result['label_std']:.4f}")
-    payload = json.loads(args.output.read_text()) if args.output.exists() else {}
-    payload[str(args.policy_path)] = result
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text(json.dumps(payload, indent=2) + "\n")
+    merge_entry(args.output, str(args.policy_path), result)
     print(f"wrote {args.output}")
 
 

@@ -30,6 +30,7 @@ from torch.utils.data import DataLoader, Subset
 from astribot_gym import conventions as cv
 from lerobot_policy_duocore.action_targets import episode_last_frames, read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
+from results_file import merge_entry  # benchmarks/results_file.py, beside this script
 
 RESULTS = Path(__file__).resolve().parent / "results" / "policy_fit.json"
 
@@ -127,10 +128,7 @@ def main() -> None:
         median, p90 = np.median(error, axis=0), np.percentile(error, 90, axis=0)
         report["groups"][name] = {"median": median.round(4).tolist(), "p90": p90.round(4).tolist()}
         print(f"  {name:<20} " + "  ".join(f"{m:7.3f} / {p:7.3f}" for m, p in zip(median, p90, strict=True)))
-    payload = json.loads(args.output.read_text()) if args.output.exists() else {}
-    payload[str(args.policy_path)] = report
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text(json.dumps(payload, indent=2) + "\n")
+    merge_entry(args.output, str(args.policy_path), report)
     print(f"wrote {args.output}")
 
 

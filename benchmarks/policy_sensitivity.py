@@ -27,6 +27,7 @@ import torch
 from astribot_gym import conventions as cv
 from lerobot_policy_duocore.action_targets import read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
+from results_file import merge_entry  # benchmarks/results_file.py, beside this script
 
 RESULTS = Path(__file__).resolve().parent / "results" / "policy_sensitivity.json"
 INPUTS = {"observation.state": "agent_pos", "observation.environment_state": "environment_state"}
@@ -82,10 +83,8 @@ def main() -> None:
         rows.append(row)
         print(f"{entry:<16} " + " ".join(f"{row[arm][0]:.2f} / {row[arm][1]:.2f}".ljust(26) for arm in cv.ARMS)
               + " " + ", ".join(f"{v:+.3f}" for v in row["base"]))
-    payload = json.loads(args.output.read_text()) if args.output.exists() else {}
-    payload[f"{args.policy_path}@{args.episode}:{args.time}"] = {"shift": args.shift, "step": args.step, "rows": rows}
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text(json.dumps(payload, indent=2) + "\n")
+    merge_entry(args.output, f"{args.policy_path}@{args.episode}:{args.time}",
+                {"shift": args.shift, "step": args.step, "rows": rows})
     print(f"wrote {args.output}")
 
 
