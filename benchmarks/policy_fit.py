@@ -28,20 +28,11 @@ from lerobot.datasets.lerobot_dataset import LeRobotDataset
 from torch.utils.data import DataLoader, Subset
 
 from astribot_gym import conventions as cv
-from lerobot_policy_duocore.action_targets import episode_last_frames, read_columns
+from lerobot_policy_duocore.action_targets import chunk_frames, read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
 from results_file import merge_entry  # benchmarks/results_file.py, beside this script
 
 RESULTS = Path(__file__).resolve().parent / "results" / "policy_fit.json"
-
-
-def label_chunks(actions: np.ndarray, episode_index: np.ndarray, frames: np.ndarray,
-                 horizon: int) -> np.ndarray:
-    """(F, horizon, A) label chunks of global `frames`: frame k's chunk holds frames k..k+horizon-1,
-    clamped at the episode's last frame (LeRobot's padding)."""
-    last = episode_last_frames(episode_index)[frames]
-    index = np.minimum(frames[:, None] + np.arange(horizon)[None], last[:, None])
-    return actions[index]
 
 
 def groups(action_dim: int) -> dict[str, tuple[slice, str]]:
@@ -97,7 +88,7 @@ def main() -> None:
     if args.episodes > available:
         raise SystemExit(f"{args.dataset} has {available} episodes, not {args.episodes}")
     frames = np.flatnonzero(data["episode_index"] < args.episodes)[:: args.stride]
-    labels = label_chunks(data[column], data["episode_index"], frames, horizon)
+    labels = data[column][chunk_frames(data["episode_index"], frames, horizon)]
 
     dataset = LeRobotDataset("astribot/policy-fit", root=args.dataset, episodes=list(range(args.episodes)))
     position = {int(i): n for n, i in enumerate(dataset.hf_dataset["index"])}  # global frame -> item

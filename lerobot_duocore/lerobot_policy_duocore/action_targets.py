@@ -58,6 +58,13 @@ def episode_last_frames(episode_index: np.ndarray) -> np.ndarray:
     return np.repeat(ends, np.diff(np.r_[starts, len(episode_index)]))
 
 
+def chunk_frames(episode_index: np.ndarray, frames: np.ndarray, chunk_size: int) -> np.ndarray:
+    """(F, chunk_size) global frames of each of `frames`' chunks: frame k's chunk holds k..k+chunk_size-1,
+    clamped at its episode's last frame (LeRobot's padding)."""
+    last = episode_last_frames(episode_index)[frames]
+    return np.minimum(frames[:, None] + np.arange(chunk_size)[None], last[:, None])
+
+
 class ActionTargets(nn.Module):
     """Normalized chunks of one action column, looked up by global frame index.
 
