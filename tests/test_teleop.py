@@ -193,8 +193,9 @@ def test_the_page_loads_and_connects_in_headless_chromium(server, tmp_path):
                    check=True, capture_output=True, timeout=120)
     # it streamed input, and the input reached the control loop (checked afterwards: by now the page is
     # closed and its input stale, so the hands are released again). The loop takes the latest message at
-    # each tick, so on a loaded machine fewer ticks than messages see a new one (CI: 10 messages, 5 ticks)
-    assert server.messages > 5 and len(server.timings) > 0
+    # each tick, so on a loaded machine fewer ticks than messages see a new one (CI: 10 messages, 5 ticks),
+    # and Chromium's start eats into its 5 s: a loaded run (training beside the tests) saw 4 messages
+    assert server.messages >= 2 and len(server.timings) > 0
     image = next(av.open(str(shot)).decode(video=0)).to_ndarray(format="rgb24").astype(float)
     view = image[60:480, 40:620]  # inside the 640x480 view at the page's top left
     assert view.mean() > 60 and view.std() > 3, (view.mean(), view.std())
