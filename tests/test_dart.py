@@ -56,6 +56,30 @@ def test_a_hand_perturbation_moves_both_targets_together_in_the_base_frame(repre
     np.testing.assert_array_equal(executed[rest], action[rest])
 
 
+def hand_shifts(frames: list[dict]) -> dict[str, np.ndarray]:
+    """Per arm and step, the executed motion of its target minus the label's, in the base frame (m)."""
+    shifts = {}
+    for arm in cv.ARMS:
+        block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+        ego, base_delta, absolute = (np.stack([f[c][block] for f in frames]).astype(np.float64)
+                                     for c in (EXECUTED, "action.ee_delta_base", "action.ee_abs"))
+        # the target before the step: R_before = R_delta^T R_after (ee_delta_base and ee_abs labels)
+        shifts[arm] = np.stack([pm.rot6d_to_matrix(d[3:]).T @ pm.rot6d_to_matrix(a[3:]) @ e[:3] - d[:3]
+                                for e, d, a in zip(ego, base_delta, absolute)])
+    return shifts
+
+
+def write_dataset(record, root):
+    """`record` written as a LeRobotDataset at `root` (no cameras)."""
+    from lerobot_policy_duocore.data.episode_writer import EpisodeWriter
+
+    names = state_names(get_task("StoreCatFood").environment_state)
+    writer = EpisodeWriter("astribot/StoreCatFood", root, (16, 16), cameras=(), environment_state_names=names)
+    writer.write(record)
+    writer.close()
+    return root
+
+
 @pytest.fixture(scope="module")
 def cat_food_record():
     """One StoreCatFood demonstration recorded with the expert's DART perturbation, no cameras (seed 1: the
@@ -103,14 +127,7 @@ def test_hands_are_perturbed_together_only_while_a_move_heads_for_its_goal(cat_f
     one translation for both hands (the pouch is moved, not pulled apart), of the given size, present on
     the way to the cabinet and absent once the plan asks for steadiness (the release, the door)."""
     frames = cat_food_record.frames
-    shifts = {}
-    for arm in cv.ARMS:
-        block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
-        ego, base_delta, absolute = (np.stack([f[c][block] for f in frames]).astype(np.float64)
-                                     for c in (EXECUTED, "action.ee_delta_base", "action.ee_abs"))
-        # the target before the step: R_before = R_delta^T R_after (ee_delta_base and ee_abs labels)
-        shifts[arm] = np.stack([pm.rot6d_to_matrix(d[3:]).T @ pm.rot6d_to_matrix(a[3:]) @ e[:3] - d[:3]
-                                for e, d, a in zip(ego, base_delta, absolute)])
+    shifts = hand_shifts(frames)
     np.testing.assert_allclose(shifts["left"], shifts["right"], atol=2e-5)
     size = np.linalg.norm(shifts["left"], axis=1) / cv.CONTROL_DT  # m/s
     perturbed = size > 1e-3
@@ -122,14 +139,9 @@ def test_hands_are_perturbed_together_only_while_a_move_heads_for_its_goal(cat_f
 @pytest.mark.parametrize("representation", ["ee_delta_ego", "ee_abs"])
 def test_a_perturbed_episode_replays_from_what_was_executed(cat_food_record, tmp_path, representation):
     require("lerobot_policy_duocore")
-    from lerobot_policy_duocore.data.episode_writer import EpisodeWriter
     from lerobot_policy_duocore.sim import replay
 
-    root = tmp_path / "StoreCatFood"
-    names = state_names(get_task("StoreCatFood").environment_state)
-    writer = EpisodeWriter("astribot/StoreCatFood", root, (16, 16), cameras=(), environment_state_names=names)
-    writer.write(cat_food_record)
-    writer.close()
+    root = write_dataset(cat_food_record, tmp_path / "StoreCatFood")
     task, episodes = replay.load_episodes("astribot/StoreCatFood", root, representation)
     episode = episodes[0]
     executed = np.stack([f[EXECUTED] for f in cat_food_record.frames])
@@ -139,3 +151,41 @@ def test_a_perturbed_episode_replays_from_what_was_executed(cat_food_record, tmp
     assert episode["seed"] == cat_food_record.seed
     result = replay.replay_episode(task, episode["seed"], episode["actions"], representation, episode["executed"])
     assert result["success"]
+
+
+def test_chunk_entries_moved_by_a_later_perturbation_are_found_from_the_columns(cat_food_record, tmp_path,
+                                                                              tiny_dataset):
+    """`--policy.perturbation_tolerance`: a chunk starting at frame k keeps its first step (the expert's
+    correction from there) and drops the hands' (the base's) entries of every later step that the
+    perturbation executed since k has moved by more than the tolerance: read back from the dataset's
+    columns, the accumulated shifts are the recorder's own; an unperturbed dataset drops nothing."""
+    require("lerobot_policy_duocore")
+    import torch
+    from lerobot.datasets import LeRobotDatasetMetadata
+    from lerobot_policy_duocore.perturbation_mask import PerturbationMask, perturbation_paths
+
+    root = write_dataset(cat_food_record, tmp_path / "StoreCatFood")
+    frames = cat_food_record.frames
+    hands, base, _ = perturbation_paths(root)
+    np.testing.assert_allclose(hands[1:], np.cumsum(hand_shifts(frames)["left"], axis=0)[:-1], atol=1e-4)
+    executed, label = (np.stack([f[c][:2] for f in frames]) for c in (EXECUTED, "action"))
+    np.testing.assert_allclose(base[1:], np.cumsum(executed - label, axis=0)[:-1] * cv.CONTROL_DT, atol=1e-5)
+    assert np.linalg.norm(hands[-1]) > 0.02  # (the hands were pushed by centimetres over the episode)
+
+    features = LeRobotDatasetMetadata("astribot/StoreCatFood", root=root).features
+    tolerance, chunk = 0.01, 32
+    drop = PerturbationMask(root, features, chunk, tolerance)(torch.arange(len(frames))).numpy()
+    assert drop.shape == (len(frames), chunk, 29) and not drop[:, 0].any()
+    later = np.minimum(np.arange(len(frames))[:, None] + np.arange(chunk), len(frames) - 1)
+    for block, path in (("ee_left", hands), ("ee_right", hands), ("base", base)):
+        moved = np.linalg.norm(path[later] - path[:, None], axis=-1) > tolerance
+        assert np.all(drop[..., cv.EE_ACTION_SLICES[block]] == moved[..., None])
+    rest = np.r_[cv.EE_ACTION_SLICES["torso"], cv.EE_ACTION_SLICES["head"], cv.EE_ACTION_SLICES["gripper"]]
+    assert not drop[..., rest].any()
+    per_step = drop[..., cv.EE_ACTION_SLICES["ee_left"]].any(-1).mean(0)
+    assert 0.1 < per_step[-1] < 0.9 and np.all(np.diff(per_step[1:]) >= -0.02)  # more, the further on
+
+    plain = LeRobotDatasetMetadata("astribot/ThrowToy", root=tiny_dataset)
+    assert PerturbationMask(tiny_dataset, plain.features, chunk, tolerance).fraction == 0.0
+    with pytest.raises(ValueError, match="executed_action"):
+        PerturbationMask(root, {k: v for k, v in features.items() if k != EXECUTED}, chunk, tolerance)

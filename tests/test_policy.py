@@ -249,6 +249,66 @@ def test_base_loss_weight_weighs_the_base_commands_error(tiny_dataset):
         DuoCoreConfig(device="cpu", base_loss_weight=0.0)
 
 
+def test_perturbation_tolerance_leaves_the_entries_it_drops_out_of_the_loss(tiny_dataset):
+    """With `perturbation_tolerance` the loss is the mean squared error over the chunk entries that are
+    neither padding nor dropped by the perturbation mask (`perturbation_mask.py`; its reading of DART
+    datasets: tests/test_dart.py). The tiny dataset is unperturbed, so its mask is set here: the hands'
+    entries of every step from the fifth on."""
+    policy, pre, _, dataset = from_dataset(tiny_dataset, action_representation="ee_abs", perturbation_tolerance=0.01)
+    assert policy.perturbation.fraction == 0.0  # (recorded without DART)
+    policy.perturbation.drift[:, 4:, 0] = True  # source 0: the hands
+    batch = pre(first_batch(_dataset_for(policy.config, tiny_dataset)))
+    captured = {}
+    original = policy.model.denoiser.forward
+
+    def denoise(*args):
+        captured["prediction"] = original(*args)
+        return captured["prediction"]
+
+    policy.model.denoiser.forward = denoise
+    policy.eval()
+    torch.manual_seed(7)
+    with torch.no_grad():
+        loss = policy.forward(batch)[0].item()
+    target, is_pad = policy.targets(batch["index"])
+    keep = ~is_pad[..., None].expand_as(target).clone()
+    hands = torch.zeros(29, dtype=torch.bool)
+    hands[cv.EE_ACTION_SLICES["ee_left"]] = hands[cv.EE_ACTION_SLICES["ee_right"]] = True
+    keep[:, 4:, hands] = False
+    assert loss == pytest.approx(((captured["prediction"] - target) ** 2)[keep].mean().item(), rel=1e-5)
+    with pytest.raises(ValueError, match="perturbation_tolerance"):
+        DuoCoreConfig(device="cpu", perturbation_tolerance=-0.01)
+    with pytest.raises(ValueError, match="perturbation_tolerance"):
+        DuoCoreConfig(device="cpu", action_representation="joint", perturbation_tolerance=0.01)
+
+
+def test_input_noise_shows_the_policy_noisy_inputs_in_training_only(tiny_dataset):
+    """`input_noise`: in training the encoder sees the normalized state and object state plus Gaussian noise
+    of that standard deviation (the targets unchanged); in eval the inputs as they are."""
+    policy, pre, _, dataset = from_dataset(tiny_dataset, input_noise=0.05, use_environment_state=True)
+    batch = pre(first_batch(_dataset_for(policy.config, tiny_dataset), batch_size=16))
+    seen = {}
+    original = policy.model.encoder.forward
+
+    def encode(inputs):
+        seen.update({k: inputs[k].clone() for k in ("observation.state", "observation.environment_state")
+                     if k in inputs})
+        return original(inputs)
+
+    policy.model.encoder.forward = encode
+    policy.train()
+    policy.forward(batch)
+    assert set(seen) == {"observation.state", "observation.environment_state"}
+    for key, value in seen.items():
+        assert (value - batch[key]).std().item() == pytest.approx(0.05, rel=0.15)
+    policy.eval()
+    policy.forward(batch)
+    for key, value in seen.items():
+        torch.testing.assert_close(value, batch[key])
+    with pytest.raises(ValueError, match="input_noise"):
+        DuoCoreConfig(device="cpu", input_noise=-0.1)
+
+
 def test_fourier_features_are_the_entries_then_their_sines_and_cosines_at_octaves():
     x = torch.tensor([[0.25, -0.5]])
     angles = torch.pi * torch.tensor([0.25, 0.5, -0.5, -1.0])  # entry-major: x_0 at k = 0, 1, then x_1

@@ -147,6 +147,14 @@ class DuoCoreConfig(PreTrainedConfig):
             state and the object state are min-max normalized with: an entry the demonstrations hold
             nearly constant is widened about its centre to it, so that a deviation a little beyond the
             demonstrations' stays a small input (`input_ranges.py`); 0: the dataset's ranges.
+        input_noise: the standard deviation of Gaussian noise added in training to every normalized entry
+            of the state and the object state (min-max units: 1 is half an entry's range) as the policy sees
+            them, its targets unchanged, so that no single input's last millimetre decides the chunk; 0: none.
+        perturbation_tolerance: on DART demonstrations (the recorder perturbs what it executes and labels
+            the expert's command), leave out of the loss each chunk entry of the hands' targets and of the
+            base command whose label the perturbation executed since the chunk's first frame has moved by
+            more than this (m): noise that frame cannot predict (`perturbation_mask.py`); 0: keep all.
+            EE action representations only.
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -188,6 +196,8 @@ class DuoCoreConfig(PreTrainedConfig):
     base_loss_weight: float = 1.0
     input_frequencies: int = 0
     input_range_floor: float = 0.0
+    input_noise: float = 0.0
+    perturbation_tolerance: float = 0.0
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -257,6 +267,13 @@ class DuoCoreConfig(PreTrainedConfig):
             raise ValueError(f"input_frequencies must be >= 0 (octaves), got {self.input_frequencies}")
         if not self.input_range_floor >= 0:
             raise ValueError(f"input_range_floor must be >= 0 (the entries' units), got {self.input_range_floor}")
+        if not self.input_noise >= 0:
+            raise ValueError(f"input_noise must be >= 0 (normalized units), got {self.input_noise}")
+        if not self.perturbation_tolerance >= 0:
+            raise ValueError(f"perturbation_tolerance must be >= 0 (m), got {self.perturbation_tolerance}")
+        if self.perturbation_tolerance and self.action_representation == "joint":
+            raise ValueError("perturbation_tolerance masks the hands' and the base's entries of an EE action; "
+                             "action_representation 'joint' has no hand targets")
         if self.n_obs_steps != 1:
             raise ValueError("DuoCore-WB conditions on the current observation only: n_obs_steps must be 1")
         if not 1 <= self.n_action_steps <= self.chunk_size:

@@ -28,6 +28,7 @@ from lerobot_policy_duocore.fourier_features import fourier_features, fourier_wi
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
 from lerobot_policy_duocore.input_ranges import floor_ranges
 from lerobot_policy_duocore.object_offsets import OBS_OBJECT_OFFSETS, ObjectOffsets, offset_range, position_entries
+from lerobot_policy_duocore.perturbation_mask import PerturbationMask
 from lerobot_policy_duocore.relative_chunks import STAT_KEYS, RelativeEEChunks, relative_range, scale_by_stats
 
 
@@ -139,19 +140,20 @@ class DuoCoreModel(nn.Module):
             weights[slices["base"]] = config.base_loss_weight
         self.register_buffer("loss_weights", weights / weights.mean(), persistent=False)
 
-    def loss(self, batch: dict[str, Tensor], target: Tensor, is_pad: Tensor | None) -> Tensor:
+    def loss(self, batch: dict[str, Tensor], target: Tensor, drop: Tensor | None) -> Tensor:
         """Denoising MSE on a (B, T, A) normalized target chunk: against the added noise
         (`prediction_type="epsilon"`) or the clean chunk ("sample"), each action entry's squared error
-        weighted by `loss_weights` (`base_loss_weight`)."""
+        weighted by `loss_weights` (`base_loss_weight`), averaged over the entries `drop` ((B, T) per step
+        or (B, T, A) per entry) leaves in."""
         memory = self.denoiser.memory(self.encoder(batch))
         noise = torch.randn_like(target)
         steps = torch.randint(0, self.config.num_train_timesteps, (target.shape[0],), device=target.device)
         noisy = self.train_scheduler.add_noise(target, noise, steps)
         goal = noise if self.config.prediction_type == "epsilon" else target
         error = F.mse_loss(self.denoiser(noisy, steps, memory), goal, reduction="none") * self.loss_weights
-        if is_pad is None:
+        if drop is None:
             return error.mean()
-        keep = (~is_pad)[..., None].expand_as(error)
+        keep = ~(drop if drop.dim() == error.dim() else drop[..., None]).expand_as(error)
         return error[keep].mean()
 
     @torch.no_grad()
@@ -218,6 +220,10 @@ class DuoCorePolicy(PreTrainedPolicy):
                 config.normalization_mapping["ACTION"],
                 config.chunk_size,
             )
+        self.perturbation: PerturbationMask | None = None
+        if config.perturbation_tolerance and dataset_meta is not None:
+            self.perturbation = PerturbationMask(dataset_meta.root, dataset_meta.features, config.chunk_size,
+                                                 config.perturbation_tolerance)
         self.relative: RelativeEEChunks | None = None
         if config.relative_ee:
             stats = dataset_stats or {}
@@ -343,6 +349,15 @@ class DuoCorePolicy(PreTrainedPolicy):
             if self.training and self.config.hand_noise:
                 batch = {**batch, OBS_STATE: self.relative.jitter_observed(batch[OBS_STATE], self.config.hand_noise)}
             target = self.relative.to_relative(target, batch[OBS_STATE])
-        is_pad = is_pad if self.config.do_mask_loss_for_padding else None
-        loss = self.model.loss(self._with_offsets(batch), target, is_pad)
+        drop = is_pad if self.config.do_mask_loss_for_padding else None
+        if self.perturbation is not None:
+            if "index" not in batch:
+                raise KeyError("perturbation_tolerance needs the batch's frame 'index'")
+            perturbed = self.perturbation(batch["index"])
+            drop = perturbed if drop is None else perturbed | drop[..., None]
+        if self.training and self.config.input_noise:  # what the policy sees, after its targets are made
+            noise = self.config.input_noise
+            batch = {**batch, **{key: batch[key] + noise * torch.randn_like(batch[key])
+                                 for key in (OBS_STATE, OBS_ENV_STATE) if key in batch}}
+        loss = self.model.loss(self._with_offsets(batch), target, drop)
         return loss, {"loss": loss.item()}
