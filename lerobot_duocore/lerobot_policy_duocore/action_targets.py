@@ -51,11 +51,16 @@ def read_columns(root: Path, columns: list[str]) -> dict[str, np.ndarray]:
     }
 
 
-def episode_last_frames(episode_index: np.ndarray) -> np.ndarray:
-    """For every frame (ordered by global index; an episode's frames are contiguous), its episode's last frame."""
+def episode_bounds(episode_index: np.ndarray) -> list[tuple[int, int]]:
+    """(first, end) frame ranges of the episodes (frames ordered by global index; an episode's are contiguous)."""
     starts = np.flatnonzero(np.r_[True, episode_index[1:] != episode_index[:-1]])
-    ends = np.r_[starts[1:], len(episode_index)] - 1
-    return np.repeat(ends, np.diff(np.r_[starts, len(episode_index)]))
+    return list(zip(starts.tolist(), np.r_[starts[1:], len(episode_index)].tolist(), strict=True))
+
+
+def episode_last_frames(episode_index: np.ndarray) -> np.ndarray:
+    """For every frame (ordered by global index), its episode's last frame."""
+    bounds = episode_bounds(episode_index)
+    return np.repeat([end - 1 for _, end in bounds], [end - first for first, end in bounds])
 
 
 def chunk_frames(episode_index: np.ndarray, frames: np.ndarray, chunk_size: int) -> np.ndarray:

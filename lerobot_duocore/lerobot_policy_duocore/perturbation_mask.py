@@ -29,15 +29,9 @@ from torch import Tensor, nn
 
 from astribot_gym.conventions import ARMS, CONTROL_DT, EE_ACTION_NAMES, EE_ACTION_SLICES
 from astribot_gym.recording.schema import ACTION_COLUMNS, EXECUTED
-from lerobot_policy_duocore.action_targets import chunk_frames, read_columns
+from lerobot_policy_duocore.action_targets import chunk_frames, episode_bounds, read_columns
 
 ABS, DELTA_BASE = ACTION_COLUMNS["ee_abs"], ACTION_COLUMNS["ee_delta_base"]
-
-
-def episode_bounds(episode: np.ndarray) -> list[tuple[int, int]]:
-    """(first, end) frame ranges of the contiguous episodes of `episode` (global index order)."""
-    first = np.flatnonzero(np.r_[True, episode[1:] != episode[:-1]])
-    return list(zip(first.tolist(), np.r_[first[1:], len(episode)].tolist(), strict=True))
 
 
 def perturbation_paths(root: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
