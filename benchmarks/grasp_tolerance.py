@@ -5,10 +5,13 @@ both hands' pinch targets (`StoreCatFoodExpert.pinch_error`; the hover above the
 expert runs whole episodes on the demonstrations' seeds; printed per displacement: successes, tipped
 episodes and the lowest required wheel load (`info["min_wheel_load"]`, N; below zero the motion needs a
 wheel to pull on the floor). `--closure` closes the grippers with that command instead of 1 (a policy's
-closing command falls a little short). Writes benchmarks/results/grasp_tolerance.json
-(grasp_tolerance_closure_<C>.json for a `--closure` below 1).
+closing command falls a little short). `--target door` displaces the left hand's door-sweep targets
+instead (`StoreCatFoodExpert.door_error`: the reach over the door's top edge, the way down beside its outer
+face and the sweep). Writes benchmarks/results/grasp_tolerance.json (grasp_tolerance_closure_<C>.json for a
+`--closure` below 1, grasp_tolerance_door.json for `--target door`).
 
     python benchmarks/grasp_tolerance.py [--error 0 0 -1 --error 1 0 0 ...] [--pinch-z 0.095] [--closure 0.97] [--seeds 4]
+    python benchmarks/grasp_tolerance.py --target door --error 0 -4 0 --error 2 0 0
 """
 
 from __future__ import annotations
@@ -27,16 +30,18 @@ from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
 
 RESULTS = Path(__file__).resolve().parent / "results" / "grasp_tolerance.json"
 DEFAULT_ERRORS = ((0, 0, 0), (0, 0, -0.5), (0, 0, -1), (0, 0, -1.5), (0, 0, 1), (1, 0, 0), (-1, 0, 0), (0, 1, 0))
+TARGETS = ("pinch", "door")
 
 
 def run_episode(
     error_cm: tuple[float, float, float], seed: int, pinch_z: float, grip_seconds: float, closure: float,
+    target: str = "pinch",
 ) -> dict:
     """One StoreCatFood expert episode, pinching `pinch_z` (m) above the pouch's centre with the closing
-    command `closure`, its pinch targets displaced by `error_cm`."""
+    command `closure`, its `target` ("pinch" or "door") targets displaced by `error_cm`."""
 
     def configure(expert: StoreCatFoodExpert) -> None:
-        expert.pinch_error = np.asarray(error_cm) / 100
+        setattr(expert, f"{target}_error", np.asarray(error_cm) / 100)
         expert.PINCH_Z, expert.GRIP_SECONDS, expert.closure = pinch_z, grip_seconds, closure
 
     outcome = ExpertRunner(configure).run("StoreCatFood", seed)
@@ -47,7 +52,9 @@ def run_episode(
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--error", nargs=3, type=float, action="append", metavar=("DX", "DY", "DZ"),
-                        help=f"a pinch displacement (cm, base frame); repeat for several (default: {DEFAULT_ERRORS})")
+                        help=f"a displacement (cm, base frame); repeat for several (default: {DEFAULT_ERRORS})")
+    parser.add_argument("--target", choices=TARGETS, default="pinch",
+                        help="what is displaced: both hands' pinch targets, or the left hand's door sweep")
     parser.add_argument("--pinch-z", type=float, default=StoreCatFoodExpert.PINCH_Z,
                         help="where the jaws close, m above the pouch's centre (default: the expert's)")
     parser.add_argument("--grip-seconds", type=float, default=StoreCatFoodExpert.GRIP_SECONDS,
@@ -60,18 +67,20 @@ def main() -> None:
     if not 0.0 <= args.closure <= 1.0:
         parser.error(f"--closure must be within [0, 1] (0 open, 1 closed), got {args.closure}")
     if args.output is None:
-        args.output = RESULTS if args.closure == 1.0 else RESULTS.with_name(
-            f"{RESULTS.stem}_closure_{args.closure:g}.json")
+        suffix = ("" if args.closure == 1.0 else f"_closure_{args.closure:g}") + (
+            "" if args.target == "pinch" else f"_{args.target}")
+        args.output = RESULTS.with_name(f"{RESULTS.stem}{suffix}.json")
     errors = [tuple(e) for e in args.error] if args.error else [tuple(map(float, e)) for e in DEFAULT_ERRORS]
     start = time.perf_counter()
-    jobs = [(error, seed, args.pinch_z, args.grip_seconds, args.closure)
+    jobs = [(error, seed, args.pinch_z, args.grip_seconds, args.closure, args.target)
             for error in errors for seed in range(args.seeds)]
     results: dict[tuple, list[dict]] = {error: [] for error in errors}
     for (error, *_), result in ProcessBackend(args.workers).run(run_episode, jobs):
         results[error].append(result)
     rows = []
     print(f"StoreCatFood expert, pinch {100 * args.pinch_z:.1f} cm above the pouch's centre, "
-          f"jaws closing to {args.closure} for {args.grip_seconds} s, seeds 0-{args.seeds - 1}")
+          f"jaws closing to {args.closure} for {args.grip_seconds} s, seeds 0-{args.seeds - 1}, "
+          f"the {args.target} targets displaced")
     print(f"{'displacement (cm)':<20}{'success':>9}{'tipped':>8}{'lowest wheel load (N)':>24}  failures")
     for error, episodes in results.items():
         row = {"error_cm": list(error), "episodes": len(episodes),
@@ -81,7 +90,7 @@ def main() -> None:
         rows.append(row)
         print(f"{str(error):<20}{row['success']:>5}/{len(episodes):<3}{row['tipped']:>8}{row['min_wheel_load']:>24.0f}"
               f"  {row['failures'] or ''}")
-    payload = {"pinch_z_m": args.pinch_z, "grip_seconds": args.grip_seconds, "closure": args.closure,
+    payload = {"target": args.target, "pinch_z_m": args.pinch_z, "grip_seconds": args.grip_seconds, "closure": args.closure,
                "seeds": args.seeds,
                "run_seconds": round(time.perf_counter() - start, 1), "rows": rows}
     args.output.parent.mkdir(parents=True, exist_ok=True)

@@ -289,6 +289,26 @@ def test_cat_food_pinch_tolerates_a_target_off_by_one_and_a_half_centimetres(err
     assert lifted
 
 
+@pytest.mark.parametrize("error_cm", [(0.0, -7.0, 0.0), (-3.0, 0.0, 0.0)])
+def test_cat_food_door_sweep_tolerates_a_hand_several_centimetres_off(error_cm):
+    """A policy's door sweep is never exact: with the left hand's sweep targets 7 cm nearer the door's outer
+    face or 3 cm short of it, the expert still shuts the door and never tips the robot. Before, a hand 7 cm
+    nearer came down on the door's top edge and tipped the robot, and 3 cm short left the door open."""
+    from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
+
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=())
+    obs, info = env.reset(seed=0)
+    expert = StoreCatFoodExpert()
+    expert.door_error = np.array(error_cm) / 100
+    expert.reset(env, seed=0)
+    terminated = truncated = False
+    while not (terminated or truncated):
+        obs, _, terminated, truncated, info = env.step(expert.act(obs))
+    env.close()
+    assert not info["tipped"]
+    assert info["subtasks"] == {"store": "success", "close_door": "success"}
+
+
 def test_cat_food_is_stored_with_a_closing_command_short_of_one():
     """A learned policy closes with 0.93-0.99, not 1: the gripper servo, aimed past the stroke against a
     stiff stop, still squeezes the 8 mm seams at 0.9 and the expert stores the pouch. Aimed at the stroke

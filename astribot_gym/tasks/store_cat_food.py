@@ -140,6 +140,8 @@ class StoreCatFoodExpert(Expert):
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
     pinch_error = np.zeros(3)
+    #: Added to the door-sweep targets (m, base frame): how far off the sweep may be (`grasp_tolerance.py --target door`).
+    door_error = np.zeros(3)
     #: The closing command (1 closed): how far short of 1 a policy's may fall (`grasp_tolerance.py --closure`).
     closure = 1.0
 
@@ -175,6 +177,11 @@ class StoreCatFoodExpert(Expert):
     #: it is let go; how far its centre is inside the front face where it starts down and where let go.
     SLIDE_CLEARANCE, RELEASE_CLEARANCE = 0.07, 0.015
     OVER_LIP, DEPTH = 0.02, 0.10
+    #: The door sweep (`push_door`): how far from the door's outer face the hand comes down past its top edge
+    #: (m), and how far ahead of the door the sweeping target runs (rad). Coming down 10 cm off the face, a
+    #: hand 7 cm nearer landed on the top edge and tipped the robot; with a target following a fixed arc, a
+    #: hand 3 cm short left the door open (`grasp_tolerance.py --target door`).
+    DOOR_CLEARANCE, DOOR_LEAD = 0.2, 0.1
 
     def grasp_poses(self, s: Skills, offset: float = 0.0, lift: float = 0.0) -> dict[str, np.ndarray]:
         p, r = s.ctx.pose_in_base(BAG)
@@ -332,6 +339,7 @@ class StoreCatFoodExpert(Expert):
             normal = np.array([-np.cos(angle), np.sin(angle), 0.0])
             point = hinge + radius * along + (0.01 + clearance) * normal
             point[2] = z
+            point += self.door_error
             return gripper_pose(point, [0.0, 0.0, -1.0], normal)
 
         angle = s.ctx.joint(DOOR)
@@ -340,13 +348,19 @@ class StoreCatFoodExpert(Expert):
         lifted = s.target("left")
         lifted[2] = z_over
         yield from s.move({"left": lifted}, speed=0.5, timeout=4.0, settle=(0.03, 0.2))
-        yield from s.move({"left": push_pose(angle, 0.1, z_over)}, speed=0.5, timeout=4.0, settle=(0.02, 0.1))
-        yield from s.move({"left": push_pose(angle, 0.1, z_push)}, speed=0.3, timeout=4.0, settle=(0.02, 0.1))
-        # until the door is nearly shut: it swings on to its stop by itself, and a hand still sweeping
-        # then runs into the shut door (hundreds of newtons on a bent-over robot)
-        while angle > down_to and s.ctx.joint(DOOR) > down_to:
-            angle = min(angle, s.ctx.joint(DOOR) + 0.05) - 0.3 * cv.CONTROL_DT
-            yield s.action({"left": push_pose(max(angle, down_to), 0.03, z_push)})
+        far = self.DOOR_CLEARANCE
+        yield from s.move({"left": push_pose(angle, far, z_over)}, speed=0.5, timeout=4.0, settle=(0.02, 0.1))
+        yield from s.move({"left": push_pose(angle, far, z_push)}, speed=0.3, timeout=4.0, settle=(0.02, 0.1))
+        yield from s.move({"left": push_pose(angle, 0.03, z_push)}, speed=0.2, timeout=4.0, settle=(0.02, 0.1))
+        # the target swings at 0.3 rad/s to DOOR_LEAD ahead of the door and stays there, however far the
+        # door has got, until it is nearly shut: it swings on to its stop by itself, and a hand still
+        # sweeping then runs into the shut door (hundreds of newtons on a bent-over robot)
+        for _ in range(round(8.0 / cv.CONTROL_DT)):
+            door = s.ctx.joint(DOOR)
+            if door <= down_to:
+                break
+            angle = max(angle - 0.3 * cv.CONTROL_DT, max(door, down_to) - self.DOOR_LEAD)
+            yield s.action({"left": push_pose(angle, 0.03, z_push)})
         # back away from the door's face first, then up: never lean on the shut door
         yield from s.move({"left": push_pose(down_to, 0.12, z_push)}, speed=0.3, timeout=3.0, settle=None)
         yield from s.move({"left": push_pose(down_to, 0.12, z_over)}, speed=0.3, timeout=3.0, settle=None)
