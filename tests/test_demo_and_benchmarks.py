@@ -124,10 +124,12 @@ def test_rollout_vs_demo_logs_the_policy_beside_its_demonstration(tiny_dataset, 
     assert bad.returncode != 0 and "has no body 'teddy'" in bad.stderr, bad.stderr[-500:]
 
 
-def test_grasp_tolerance_refuses_a_closure_outside_0_to_1(tmp_path):
-    run = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "grasp_tolerance.py"), "--closure", "1.5",
+@pytest.mark.parametrize("option, message", [(("--closure", "1.5"), "--closure must be within [0, 1]"),
+                                             (("--standoff", "2"), "--standoff must be within [0.4, 0.9] m")])
+def test_grasp_tolerance_refuses_a_closure_or_standoff_out_of_range(tmp_path, option, message):
+    run = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "grasp_tolerance.py"), *option,
                           "--output", str(tmp_path / "g.json")], capture_output=True, text=True, timeout=120)
-    assert run.returncode == 2 and "--closure must be within [0, 1]" in run.stderr, run.stderr[-500:]
+    assert run.returncode == 2 and message in run.stderr, run.stderr[-500:]
     assert not (tmp_path / "g.json").exists()
 
 

@@ -140,6 +140,8 @@ class StoreCatFoodExpert(Expert):
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
     pinch_error = np.zeros(3)
+    #: Added to the insertion's targets (m, base frame): how far off it may be (`grasp_tolerance.py --target insert`).
+    insert_error = np.zeros(3)
     #: Added to the door-sweep targets (m, base frame): how far off the sweep may be (`grasp_tolerance.py --target door`).
     door_error = np.zeros(3)
     #: The closing command (1 closed): how far short of 1 a policy's may fall (`grasp_tolerance.py --closure`).
@@ -295,8 +297,8 @@ class StoreCatFoodExpert(Expert):
 
             def goals() -> dict[str, np.ndarray]:
                 cabinet = s.ctx.in_base(s.ctx.position(CABINET))
-                shift = [cabinet[0] + depth - bag_p[0], cabinet[1] - start[1],
-                         cabinet_floor + clearance - bottom]
+                shift = np.array([cabinet[0] + depth - bag_p[0], cabinet[1] - start[1],
+                                  cabinet_floor + clearance - bottom]) + self.insert_error
                 return {a: t + np.r_[shift, np.zeros(6)] for a, t in targets.items()}
 
             return goals
