@@ -1,4 +1,4 @@
-"""How far off may StoreCatFood's pinch, insertion or door sweep be? The scripted expert with those targets displaced.
+"""How far off may StoreCatFood's pinch, insertion or door sweep be? The expert with those targets displaced.
 
 A policy's hand targets are never exact. For each displacement (cm, base frame x forward, y left, z up) of
 both hands' pinch targets (`StoreCatFoodExpert.pinch_error`; the hover above the seams is not moved), the
@@ -59,17 +59,19 @@ def run_episode(
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--error", nargs=3, type=float, action="append", metavar=("DX", "DY", "DZ"),
-                        help=f"a displacement (cm, base frame); repeat for several (default: {DEFAULT_ERRORS})")
+                        help=f"a displacement (cm, base frame); repeat for several "
+                             f"(default: {DEFAULT_ERRORS})")
     parser.add_argument("--target", choices=TARGETS, default="pinch",
-                        help="what is displaced: both hands' pinch or insertion targets, or the left hand's door sweep")
+                        help="what is displaced: both hands' pinch or insertion targets, or the left hand's "
+                             "door sweep")
     parser.add_argument("--pinch-z", type=float, default=StoreCatFoodExpert.PINCH_Z,
                         help="where the jaws close, m above the pouch's centre (default: the expert's)")
     parser.add_argument("--grip-seconds", type=float, default=StoreCatFoodExpert.GRIP_SECONDS,
                         help="the jaws' closing time before the pinch is checked (default: the expert's)")
     parser.add_argument("--closure", type=float, default=1.0, help="the closing command (default: 1, closed)")
     parser.add_argument("--standoff", type=float, default=StoreCatFoodExpert.CABINET_STANDOFF,
-                        help="where the base stands to put the pouch in and shut the door, m from the cabinet's "
-                             "front (default: the expert's)")
+                        help="where the base stands to put the pouch in and shut the door, m from the "
+                             "cabinet's front (default: the expert's)")
     parser.add_argument("--seeds", type=int, default=4, help="demonstration seeds 0..N-1")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--output", type=Path, default=None, help=f"(default: {RESULTS})")
@@ -103,8 +105,8 @@ def main() -> None:
         rows.append(row)
         print(f"{str(error):<20}{row['success']:>5}/{len(episodes):<3}{row['tipped']:>8}{row['min_wheel_load']:>24.0f}"
               f"  {row['failures'] or ''}")
-    payload = {"target": args.target, "standoff_m": args.standoff, "pinch_z_m": args.pinch_z, "grip_seconds": args.grip_seconds, "closure": args.closure,
-               "seeds": args.seeds,
+    payload = {"target": args.target, "standoff_m": args.standoff, "pinch_z_m": args.pinch_z,
+               "grip_seconds": args.grip_seconds, "closure": args.closure, "seeds": args.seeds,
                "run_seconds": round(time.perf_counter() - start, 1), "rows": rows}
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(payload, indent=2) + "\n")

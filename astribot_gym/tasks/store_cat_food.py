@@ -140,9 +140,9 @@ class StoreCatFoodExpert(Expert):
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
     pinch_error = np.zeros(3)
-    #: Added to the insertion's targets (m, base frame): how far off it may be (`grasp_tolerance.py --target insert`).
+    #: Added to the insertion's and the door sweep's targets (m, base frame): how far off they may be
+    #: (`grasp_tolerance.py --target insert` / `--target door`).
     insert_error = np.zeros(3)
-    #: Added to the door-sweep targets (m, base frame): how far off the sweep may be (`grasp_tolerance.py --target door`).
     door_error = np.zeros(3)
     #: The closing command (1 closed): how far short of 1 a policy's may fall (`grasp_tolerance.py --closure`).
     closure = 1.0
@@ -353,7 +353,8 @@ class StoreCatFoodExpert(Expert):
         far = self.DOOR_CLEARANCE
         yield from s.move({"left": push_pose(angle, far, z_over)}, speed=0.5, timeout=4.0, settle=(0.02, 0.1))
         yield from s.move({"left": push_pose(angle, far, z_push)}, speed=0.3, timeout=4.0, settle=(0.02, 0.1))
-        yield from s.move({"left": push_pose(angle, 0.03, z_push)}, speed=0.2, timeout=4.0, settle=(0.02, 0.1))
+        yield from s.move({"left": push_pose(angle, 0.03, z_push)}, speed=0.2, timeout=4.0,
+                          settle=(0.02, 0.1))
         # the target swings at 0.3 rad/s to DOOR_LEAD ahead of the door and stays there, however far the
         # door has got, until it is nearly shut: it swings on to its stop by itself, and a hand still
         # sweeping then runs into the shut door (hundreds of newtons on a bent-over robot)
