@@ -52,7 +52,7 @@ def read_columns(root: Path, columns: list[str]) -> dict[str, np.ndarray]:
 
 
 def episode_bounds(episode_index: np.ndarray) -> list[tuple[int, int]]:
-    """(first, end) frame ranges of the episodes (frames ordered by global index; an episode's are contiguous)."""
+    """(first, end) frame ranges of the episodes (frames in global index order, each episode's contiguous)."""
     starts = np.flatnonzero(np.r_[True, episode_index[1:] != episode_index[:-1]])
     return list(zip(starts.tolist(), np.r_[starts[1:], len(episode_index)].tolist(), strict=True))
 

@@ -5,10 +5,11 @@ expert's own command, so one frame's label is the expert's correction from where
 the robot. A chunk's later labels, frames k+1 .. k+T-1, also carry what was perturbed after frame k: the
 hand targets are shifted by the hands' perturbation integrated since k, and the base's labels answer the
 base's displacement by its perturbation since k. That is noise frame k cannot predict, which a diffusion
-policy models as part of the chunk's distribution (on StoreCatFood's DART demonstrations it moves the hand targets by 3.5 / 5.7
-/ 7.6 cm at the 90th percentile 8 / 16 / 31 steps into a chunk, up to 17 cm). Such entries are left out
-of the loss: the hands' blocks of every chunk step j whose hands the perturbation has moved by more than
-the tolerance since the chunk's first frame, and the base command's where it has moved the base so.
+policy models as part of the chunk's distribution (on StoreCatFood's DART demonstrations it moves the hand
+targets by 3.5 / 5.7 / 7.6 cm at the 90th percentile 8 / 16 / 31 steps into a chunk, up to 17 cm). Such
+entries are left out of the loss: the hands' blocks of every chunk step j whose hands the perturbation has
+moved by more than the tolerance since the chunk's first frame, and the base command's where it has moved
+the base so.
 
 Read back per frame f of an episode from the recorded columns (no extra column, so every dataset
 recorded so far works; both are zero without DART):
