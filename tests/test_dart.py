@@ -80,13 +80,14 @@ def write_dataset(record, root):
     return root
 
 
+#: The perturbations StoreCatFood's DART demonstrations were recorded with (`--dart`, `--dart-hands`).
+BASE_SIGMA, HAND_SIGMA = (0.04, 0.04, 0.0), (0.05, 0.05, 0.05)
+
+
 @pytest.fixture(scope="module")
 def cat_food_record():
-    """One StoreCatFood demonstration recorded with the expert's DART perturbation, no cameras (seed 1: the
-    one whose pouch the expert held up at the cabinet for 7.8 s while its base sought a 1 cm band)."""
-    assert np.any(np.array(StoreCatFoodExpert.DART_SIGMA) > 0)
-    assert np.any(np.array(StoreCatFoodExpert.DART_HAND_SIGMA) > 0)
-    return record_episode("StoreCatFood", seed=1, cameras=())
+    """One StoreCatFood demonstration recorded with DART on the base and the hands, no cameras."""
+    return record_episode("StoreCatFood", seed=1, cameras=(), dart=BASE_SIGMA, dart_hands=HAND_SIGMA)
 
 
 def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(cat_food_record):
@@ -133,7 +134,7 @@ def test_hands_are_perturbed_together_only_while_a_move_heads_for_its_goal(cat_f
     perturbed = size > 1e-3
     storing = np.array([f["subtask_index"][0] == 0 for f in frames])
     assert 0.05 < perturbed.mean() < 0.6 and not perturbed[~storing].any()
-    assert 0.03 < np.percentile(size[perturbed], 90) < 4 * np.linalg.norm(StoreCatFoodExpert.DART_HAND_SIGMA)
+    assert 0.03 < np.percentile(size[perturbed], 90) < 4 * np.linalg.norm(HAND_SIGMA)
 
 
 @pytest.mark.parametrize("representation", ["ee_delta_ego", "ee_abs"])

@@ -133,9 +133,12 @@ class StoreCatFoodExpert(Expert):
 
     Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
     (`approach_bag`), where each hand hovers before it comes in to its seam, by up to 3 cm per axis
-    (`HOVER_JITTER`) and the pinch point along the seams, by up to 1 cm. Recorded, the base is perturbed
-    (`DART_SIGMA`) wherever its command is a feedback law: on the drives, and while it keeps station in
-    front of the cabinet as the pouch goes in (`carry_to_cabinet`)."""
+    (`HOVER_JITTER`) and the pinch point along the seams, by up to 1 cm.
+
+    No DART by default (`astribot-collect --dart` perturbs the base wherever its command is a feedback law,
+    `--dart-hands` both hands on their way to a goal). With one training recipe, 50 demonstrations with both
+    perturbations (0.04 m/s base, 0.05 m/s hands) gave 1/20 (run `state_v33`), with the base's alone 2/20
+    (`state_v35`), without 10/20 (`state_v34`)."""
 
     grasp_shift = 0.0
     #: Added to the pinch targets (m, base frame): how far off a grasp may be (`benchmarks/grasp_tolerance.py`).
@@ -162,19 +165,13 @@ class StoreCatFoodExpert(Expert):
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
     #: Where the drive to the cabinet hands over to keeping station (m from the spot), and the insertion
-    #: begins. The base DART pushes the base 1-4 cm about the spot, so a 1 cm band was met after a random
-    #: wait (1.7-7.8 s) with the pouch held still at carry height, a start no state shows; `state` policies
-    #: trained on that averaged waiting and lowering (run `state_v26`). With a 3 cm band every lowering
-    #: began with the base within 3 cm of the spot; a policy that lowered 7 cm short never closed the gap (its
-    #: base drifted 4 cm further back, run `state_v27`): the demonstrations now lower while the base still
-    #: closes the last 8 cm.
+    #: begins. The base's DART (0.04 m/s) pushed the base 1-4 cm about the spot, so a 1 cm band was met
+    #: after a random wait (1.7-7.8 s) with the pouch held still at carry height, a start no state shows;
+    #: `state` policies trained on that averaged waiting and lowering (run `state_v26`). With a 3 cm band
+    #: every lowering began with the base within 3 cm of the spot; a policy that lowered 7 cm short never
+    #: closed the gap (its base drifted 4 cm further back, run `state_v27`): the demonstrations now lower
+    #: while the base still closes the last 8 cm.
     HOLD_TOLERANCE = 0.08
-    #: The recorder's base perturbation (m/s; `Expert`); the heading is not driven.
-    DART_SIGMA = (0.04, 0.04, 0.0)
-    #: The recorder's perturbation of both hands (m/s, base frame; `Expert`): without it no demonstration
-    #: shows a hand brought back to the path, and closed loop `state` policies' hands drifted off it,
-    #: holding the pouch 15 cm high (run `state_v25`), bobbing by 5-10 cm (`state_v24`).
-    DART_HAND_SIGMA = (0.05, 0.05, 0.05)
     #: The insertion (`insert`, m): the pouch's bottom above the cabinet floor as it slides in and where
     #: it is let go; how far its centre is inside the front face where it starts down and where let go.
     SLIDE_CLEARANCE, RELEASE_CLEARANCE = 0.07, 0.015
@@ -250,8 +247,8 @@ class StoreCatFoodExpert(Expert):
         was, taught `state` policies a weak pull to the spot (0.2-0.5 /s against the expert's 1.5 /s,
         `benchmarks/policy_sensitivity.py`): they crept on past it and pushed the pouch against the
         cabinet's front (runs `state_v17` to `state_v21`; drives that overshot and came back labelled
-        one state with both signs). The recorder's perturbation of the base (DART, `DART_SIGMA`) puts
-        the demonstrations off the expert's path, each frame labelled with the expert's correction."""
+        one state with both signs). Recorded with DART (`astribot-collect --dart`), the demonstrations
+        leave the expert's path, each frame labelled with the expert's correction."""
         bag = s.ctx.pose_in_base(BAG)[0]
         shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
         carry = s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
