@@ -237,6 +237,23 @@ def test_the_pipeline_collects_trains_evaluates_and_resumes(tmp_path, capsys):
     assert json.loads((evaluation / "eval_info.json").read_text())["overall"]["n_episodes"] == 1
 
 
+def test_a_tasks_training_arguments_reach_lerobot_train_and_a_train_arg_overrides_them(tmp_path):
+    import draccus
+
+    def policy(argv: list[str]) -> DuoCoreConfig:
+        command = pipeline.train_command(pipeline.parse_args(argv), tmp_path, "r", tmp_path / "x")
+        fields = [a.replace("--policy.", "--", 1) for a in command
+                  if a.startswith("--policy.") and not a.startswith("--policy.type")]
+        return draccus.parse(DuoCoreConfig, args=fields)
+
+    cat_food = policy(["--task", "StoreCatFood", "--train-arg=--policy.input_noise=0"])
+    assert cat_food.object_offsets == ["cat_food"] and cat_food.base_loss_weight == 10
+    assert cat_food.input_range_floor == 0.2 and cat_food.input_noise == 0.0
+    toy = policy(["--task", "ThrowToy"])
+    assert toy.object_offsets == [] and toy.base_loss_weight == 1.0 and toy.input_noise == 0.0
+    assert not policy(["--task", "StoreCatFood", "--preset", "cpu"]).object_offsets
+
+
 def test_duocore_trains_under_ddp_with_two_accelerate_processes(tiny_dataset, tmp_path):
     """LeRobot's multi-GPU path (`accelerate launch`), here 2 CPU processes (gloo) for 3 steps."""
     out = tmp_path / "ddp"

@@ -58,6 +58,14 @@ PIPELINE_PRESETS = {
     "paper": PipelinePreset(resolution=224, steps=100000, batch_size=64, device="cuda"),
 }
 
+#: What a task's training adds to its preset's (`lerobot-train` arguments, before `--train-arg`, which
+#: overrides them): the recipe of the README's best run of that task and preset.
+TASK_TRAIN_ARGS: dict[tuple[str, str], tuple[str, ...]] = {
+    # run state_v34's (10/20); what each changed: the README's results table (runs state_v12 to state_v33)
+    ("StoreCatFood", "state"): ("--policy.object_offsets=[cat_food]", "--policy.base_loss_weight=10",
+                                "--policy.input_range_floor=0.2", "--policy.input_noise=0.03"),
+}
+
 _LOG_LINE = re.compile(r"step:(\d+(?:\.\d+)?[KMB]?) .*?loss:([0-9.eE+-]+)")
 _PROGRESS = re.compile(r"\| (\d+)/\d+ \[")
 
@@ -131,14 +139,14 @@ def state_only_dataset(source: Path, target: Path, repo_id: str) -> Path:
 
 def train_command(args: argparse.Namespace, dataset: Path, repo_id: str, out: Path) -> list[str]:
     """The `lerobot-train` arguments of a fresh run: on the first `args.episodes` demonstrations of
-    `dataset` (all of them when it has no more)."""
+    `dataset` (all of them when it has no more), with the task's `TASK_TRAIN_ARGS` and then `--train-arg`."""
     subset = [f"--dataset.episodes=[{','.join(map(str, range(args.episodes)))}]"] \
         if _episodes(dataset) > args.episodes else []
     return ["--policy.type=duocore", f"--policy.preset={args.preset}", f"--dataset.repo_id={repo_id}",
             f"--dataset.root={dataset}", *subset, f"--output_dir={out}", f"--steps={args.steps}",
             f"--batch_size={args.batch_size}", f"--save_freq={args.save_freq}", "--log_freq=50",
             f"--policy.device={args.device}", "--policy.push_to_hub=false", "--wandb.enable=false",
-            "--num_workers=1", *args.train_arg]
+            "--num_workers=1", *TASK_TRAIN_ARGS.get((args.task, args.preset), ()), *args.train_arg]
 
 
 def last_step(train_dir: Path) -> int:
