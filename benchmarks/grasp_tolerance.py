@@ -9,10 +9,10 @@ closing command falls a little short). `--target insert` displaces both hands' t
 instead (`StoreCatFoodExpert.insert_error`: lowering the pouch in front of the cabinet, sliding it in,
 setting it down and drawing the hands back), `--target door` the left hand's door-sweep targets
 (`door_error`: the reach over the door's top edge, the way down beside its outer face and the sweep).
-`--standoff S` stands the base S m from the cabinet's front (default the expert's `CABINET_STANDOFF`,
-0.62; here without its per-episode `CABINET_STANDOFF_JITTER`) to put the pouch in and shut the door.
-Writes benchmarks/results/grasp_tolerance.json (with `_closure_<C>` for a `--closure` below 1,
-`_<target>` for another `--target` and `_standoff_<S>` for another `--standoff` before the `.json`).
+`--standoff S` stands the base S m from the cabinet's front (the expert's `CABINET_STANDOFF`: 0.62) to put
+the pouch in and shut the door. Writes benchmarks/results/grasp_tolerance.json (with `_closure_<C>` for a
+`--closure` below 1, `_<target>` for another `--target` and `_standoff_<S>` for another `--standoff`
+before the `.json`).
 
     python benchmarks/grasp_tolerance.py [--error 0 0 -1 --error 1 0 0 ...] [--pinch-z 0.095] [--closure 0.97] [--seeds 4]
     python benchmarks/grasp_tolerance.py --target door --error 0 -4 0 --error 2 0 0
@@ -49,7 +49,7 @@ def run_episode(
     def configure(expert: StoreCatFoodExpert) -> None:
         setattr(expert, f"{target}_error", np.asarray(error_cm) / 100)
         expert.PINCH_Z, expert.GRIP_SECONDS, expert.closure = pinch_z, grip_seconds, closure
-        expert.CABINET_STANDOFF, expert.CABINET_STANDOFF_JITTER = standoff, 0.0
+        expert.CABINET_STANDOFF = standoff
 
     outcome = ExpertRunner(configure).run("StoreCatFood", seed)
     return {"success": outcome.success, "tipped": outcome.tipped, "failure": outcome.failure_reason,

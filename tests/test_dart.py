@@ -90,18 +90,6 @@ def cat_food_record():
     return record_episode("StoreCatFood", seed=1, cameras=(), dart=BASE_SIGMA, dart_hands=HAND_SIGMA)
 
 
-def station_spot(record) -> float:
-    """Where the base kept station to put the pouch in (m from the cabinet's front face; the expert draws
-    it per episode): the distance at which its law, 1.5 /s times the offset, commands no forward speed,
-    the median over the store's slow frames within 10 cm of the expert's CABINET_STANDOFF."""
-    names = state_names(get_task("StoreCatFood").environment_state)
-    distance = np.array([f["observation.environment_state"][names.index("cabinet_x")] for f in record.frames])
-    vx = np.array([f["action"][0] for f in record.frames])
-    storing = np.array([f["subtask_index"][0] == 0 for f in record.frames])
-    slow = storing & (np.abs(vx) < 0.05) & (np.abs(distance - StoreCatFoodExpert.CABINET_STANDOFF) < 0.1)
-    return float(np.median(distance[slow] - vx[slow] / 1.5))
-
-
 def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(cat_food_record):
     record = cat_food_record
     assert record.success
@@ -114,8 +102,7 @@ def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(ca
     assert 0.1 < perturbed.mean() < 0.8 and not perturbed[~storing].any()  # the door is swept steadily
     # at the cabinet the base keeps station while the pouch goes in: pushed off its spot by several
     # centimetres, the label is the expert's law from there, 1.5 /s times the offset
-    spot = station_spot(record)
-    assert abs(spot - StoreCatFoodExpert.CABINET_STANDOFF) <= StoreCatFoodExpert.CABINET_STANDOFF_JITTER
+    spot = StoreCatFoodExpert.CABINET_STANDOFF
     station = storing & perturbed & (np.abs(distance - spot) < 0.05)
     assert station.sum() > 60 and np.ptp(distance[station]) > 0.03
     np.testing.assert_allclose(label[station, 0], 1.5 * (distance[station] - spot), atol=1e-4)
@@ -130,7 +117,7 @@ def test_the_pouch_goes_down_as_soon_as_the_perturbed_base_reaches_the_cabinet(c
     and `state` policies trained on that held it up in front of the opening, run `state_v26`)."""
     names = state_names(get_task("StoreCatFood").environment_state)
     env_state = np.stack([f["observation.environment_state"] for f in cat_food_record.frames])
-    near = np.abs(env_state[:, names.index("cabinet_x")] - station_spot(cat_food_record)) < 0.06
+    near = np.abs(env_state[:, names.index("cabinet_x")] - StoreCatFoodExpert.CABINET_STANDOFF) < 0.06
     high = env_state[:, names.index("cat_food_z")] > CARRY_POSITION[1] - 0.01
     assert cat_food_record.success and near.any()
     assert np.sum(near & high) * cv.CONTROL_DT < 1.5

@@ -339,6 +339,7 @@ def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_keeps_station_at_t
 
     env = gym.make("Astribot/StoreCatFood-v0", cameras=())
     ctx, base = env.unwrapped.ctx, cv.EE_ACTION_SLICES["base"]
+    spot = StoreCatFoodExpert.CABINET_STANDOFF
     for seed in range(2):
         obs, _ = env.reset(seed=seed)
         expert = StoreCatFoodExpert()
@@ -353,8 +354,6 @@ def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_keeps_station_at_t
             commands.append(action[base][0])
             heights.append(ctx.pose_in_base(BAG)[0][2])
         commands, heights, distances, station = map(np.array, (commands, heights, distances, station))
-        spot = expert.standoff  # this episode's, drawn about CABINET_STANDOFF
-        assert abs(spot - StoreCatFoodExpert.CABINET_STANDOFF) <= StoreCatFoodExpert.CABINET_STANDOFF_JITTER
         assert info["conditions"]["store"]["lifted_with_both_arms"] and distances[-1] < distances[0] - 0.5
         lifted = heights[1:] > 0.1
         assert np.max(np.diff(commands)[lifted]) <= StoreCatFoodExpert.DRIVE_ACCEL * cv.CONTROL_DT + 1e-9

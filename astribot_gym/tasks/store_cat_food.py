@@ -133,8 +133,7 @@ class StoreCatFoodExpert(Expert):
 
     Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
     (`approach_bag`), where each hand hovers before it comes in to its seam, by up to 3 cm per axis
-    (`HOVER_JITTER`), the pinch point along the seams, by up to 1 cm, and where the base keeps station to put
-    the pouch in, by up to 5 cm (`CABINET_STANDOFF_JITTER`).
+    (`HOVER_JITTER`) and the pinch point along the seams, by up to 1 cm.
 
     No DART by default (`astribot-collect --dart` perturbs the base wherever its command is a feedback law,
     `--dart-hands` both hands on their way to a goal). With one training recipe, 50 demonstrations with both
@@ -165,12 +164,6 @@ class StoreCatFoodExpert(Expert):
     HOVER_JITTER = np.array([0.03, 0.03, 0.03])
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
     CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
-    #: Where the base keeps station while the pouch goes in: CABINET_STANDOFF give or take this (m). Always
-    #: at one spot, the demonstrations' hand targets were one place in the base frame: a `state` policy whose
-    #: base stopped 3-6 cm nearer put the pouch as much too deep, and a forearm pressed on the cabinet's top
-    #: until a wheel lifted (6 of 20 trials, run `state_v34`). The expert puts it in from 0.57 to 0.67 m.
-    CABINET_STANDOFF_JITTER = 0.05
-    standoff = CABINET_STANDOFF  #: this episode's spot (m): drawn as the carry begins (`carry_to_cabinet`)
     #: Where the drive to the cabinet hands over to keeping station (m from the spot), and the insertion
     #: begins. The base's DART (0.04 m/s) pushed the base 1-4 cm about the spot, so a 1 cm band was met
     #: after a random wait (1.7-7.8 s) with the pouch held still at carry height, a start no state shows;
@@ -248,21 +241,19 @@ class StoreCatFoodExpert(Expert):
         the carry begins, the base's speed follows what a state shows: how far the cabinet is and how far
         the pouch has come in.
 
-        At its spot, 0.62 m in front of the cabinet (give or take CABINET_STANDOFF_JITTER), the base keeps
-        station (`Skills.approach(hold=True)`) while the pouch is lowered and slid in, so its command
-        follows the cabinet's distance in every phase. Demonstrations whose base only ever came in from
-        afar and then stood still, wherever it was, taught `state` policies a weak pull to the spot
-        (0.2-0.5 /s against the expert's 1.5 /s, `benchmarks/policy_sensitivity.py`): they crept on past
-        it and pushed the pouch against the cabinet's front (runs `state_v17` to `state_v21`; drives that
-        overshot and came back labelled one state with both signs). Recorded with DART
-        (`astribot-collect --dart`), the demonstrations leave the expert's path, each frame labelled with
-        the expert's correction."""
+        At the spot 0.62 m in front of the cabinet the base keeps station (`Skills.approach(hold=True)`)
+        while the pouch is lowered and slid in, so its command follows the cabinet's distance in every
+        phase. Demonstrations whose base only ever came in from afar and then stood still, wherever it
+        was, taught `state` policies a weak pull to the spot (0.2-0.5 /s against the expert's 1.5 /s,
+        `benchmarks/policy_sensitivity.py`): they crept on past it and pushed the pouch against the
+        cabinet's front (runs `state_v17` to `state_v21`; drives that overshot and came back labelled
+        one state with both signs). Recorded with DART (`astribot-collect --dart`), the demonstrations
+        leave the expert's path, each frame labelled with the expert's correction."""
         bag = s.ctx.pose_in_base(BAG)[0]
         shift = np.r_[CARRY_POSITION[0] - bag[0], 0.0, CARRY_POSITION[1] - bag[2], np.zeros(6)]
         carry = s.move({arm: s.target(arm) + shift for arm in cv.ARMS}, speed=0.2, timeout=6.0, settle=None)
-        self.standoff = self.CABINET_STANDOFF + float(s.jitter(self.CABINET_STANDOFF_JITTER))
-        yield from self.drive_to_cabinet(s, self.standoff, accel=self.DRIVE_ACCEL, during=carry, hold=True,
-                                         tolerance=self.HOLD_TOLERANCE)
+        yield from self.drive_to_cabinet(s, self.CABINET_STANDOFF, accel=self.DRIVE_ACCEL, during=carry,
+                                         hold=True, tolerance=self.HOLD_TOLERANCE)
 
     def drive_to_cabinet(
         self, s: Skills, standoff: float, lateral: float = 0.0, accel: float | None = None,
