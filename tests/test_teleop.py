@@ -4,11 +4,13 @@ headless Chromium, and a scripted teleop recording that loads as a LeRobotDatase
 from __future__ import annotations
 
 import asyncio
+import base64
 import json
 import shutil
 import subprocess
 import sys
 import time
+import urllib.request
 from pathlib import Path
 
 import numpy as np
@@ -179,22 +181,61 @@ def test_silent_client_lets_the_robot_hold_still(server):
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
+def screenshot_when(url: str, ready: str, profile: Path, timeout: float = 60.0) -> bytes:
+    """Open `url` in headless Chromium and return a PNG screenshot taken once the JavaScript expression
+    `ready` is true (polled over the DevTools protocol): Chromium's own --screenshot shoots at the load
+    event, which races the page's WebSocket and its first streamed frame."""
+    from websockets.sync.client import connect as connect_sync
+
+    browser = subprocess.Popen([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--window-size=1000,700",
+                                "--remote-debugging-port=0", f"--user-data-dir={profile}", "about:blank"],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + timeout
+        port_file = profile / "DevToolsActivePort"  # Chromium writes the port it chose here
+        while not (port_file.exists() and port_file.read_text().strip()):
+            assert time.monotonic() < deadline and browser.poll() is None, "Chromium did not open its DevTools port"
+            time.sleep(0.05)
+        port = int(port_file.read_text().split()[0])
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as response:
+            page = next(t for t in json.loads(response.read()) if t["type"] == "page")
+        with connect_sync(page["webSocketDebuggerUrl"], max_size=None) as cdp:
+            ids = iter(range(1, 1 << 30))
+
+            def call(method: str, **params) -> dict:
+                sent = next(ids)
+                cdp.send(json.dumps({"id": sent, "method": method, "params": params}))
+                while (reply := json.loads(cdp.recv(timeout=30))).get("id") != sent:
+                    pass  # an event, not our reply
+                assert "error" not in reply, reply
+                return reply["result"]
+
+            call("Page.navigate", url=url)
+            while not call("Runtime.evaluate", expression=ready, returnByValue=True)["result"].get("value"):
+                assert time.monotonic() < deadline, f"the page never became ready: {ready}"
+                time.sleep(0.1)
+            return base64.b64decode(call("Page.captureScreenshot", format="png")["data"])
+    finally:
+        browser.terminate()
+        browser.wait(timeout=30)
+
+
 @pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed (Debian: apt-get install chromium; "
                     ".ci/run installs it)")
 def test_the_page_loads_and_connects_in_headless_chromium(server, tmp_path):
     """The client page, with its scripted input source, connects, streams input that the control
-    loop uses, and shows the streamed view: the screenshot's view area holds the rendered scene (the
-    floor's grey, not the black of an empty image element) and the status panel is filled in."""
+    loop uses, and shows the streamed view: once the view holds a decoded frame and the status table is
+    filled in, the screenshot's view area holds the rendered scene (the floor's grey, not the black of an
+    empty image element) and the status panel its text."""
     import av
 
+    ready = ("document.getElementById('view').complete && document.getElementById('view').naturalWidth > 0"
+             " && document.getElementById('status').rows.length > 0")
     shot = tmp_path / "page.png"
-    subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--window-size=1000,700",
-                    f"--screenshot={shot}", "--timeout=5000", f"http://127.0.0.1:{server.port}/?source=script"],
-                   check=True, capture_output=True, timeout=120)
+    shot.write_bytes(screenshot_when(f"http://127.0.0.1:{server.port}/?source=script", ready, tmp_path / "profile"))
     # it streamed input, and the input reached the control loop (checked afterwards: by now the page is
     # closed and its input stale, so the hands are released again). The loop takes the latest message at
-    # each tick, so on a loaded machine fewer ticks than messages see a new one (CI: 10 messages, 5 ticks),
-    # and Chromium's start eats into its 5 s: a loaded run (training beside the tests) saw 4 messages
+    # each tick, so on a loaded machine fewer ticks than messages see a new one
     assert server.messages >= 2 and len(server.timings) > 0
     image = next(av.open(str(shot)).decode(video=0)).to_ndarray(format="rgb24").astype(float)
     view = image[60:480, 40:620]  # inside the 640x480 view at the page's top left
