@@ -148,7 +148,7 @@ def test_step_guard_checks_only_what_can_break_and_agrees_with_checking_every_pa
             data.qpos[:] = q_next
             mujoco.mj_kinematics(model, data)
             after = [mujoco.mj_geomDistance(model, data, int(a), int(b), 1.0, None) for a, b in guard.pairs]
-            if all(d1 >= min(guard.floor, d0) - 1e-9 for d0, d1 in zip(before, after)):
+            if all(d1 >= min(floor, d0) - 1e-9 for d0, d1, floor in zip(before, after, guard.floor)):
                 expected = 0.5**k
                 break
         assert guard.step_fraction(ik.configuration.data, dq, limit.distances) == expected

@@ -12,6 +12,8 @@ from gymnasium.utils.env_checker import check_env
 import astribot_gym  # noqa: F401
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
+from astribot_gym.envs.astribot_env import AstribotEnv
+from astribot_gym.robot import SCENE_XML
 from astribot_gym.wbc import ComTippingLimit, WholeBodyIK, WholeBodyIKConfig
 from astribot_gym.wbc.whole_body_ik import IK_DOFS
 
@@ -224,6 +226,58 @@ def test_hands_driven_into_each_other_stop_at_the_collision_margin():
     assert min(gaps) > config.collision_guard_distance - 1e-6
     assert gaps[-1] < config.collision_min_distance + 0.01  # it was the collision limit that stopped them
     assert ik.failures == 0
+
+def _scene_with_a_shelf(path, height_above_hand: float):
+    """The S1's empty room with a static 30 x 30 x 4 cm shelf whose underside is `height_above_hand` (m)
+    above the right hand at reset (`ready`)."""
+    env = AstribotEnv(action_mode="ee", cameras=())
+    env.reset(seed=0)
+    hand = env.data.site_xpos[env.model.site("ee_right").id].copy()
+    env.close()
+    spec = mujoco.MjSpec.from_file(str(SCENE_XML))
+    spec.worldbody.add_geom(name="shelf", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.15, 0.15, 0.02],
+                            pos=hand + [0.0, 0.0, height_above_hand + 0.02])
+    path.write_text(spec.to_xml())
+    return path
+
+
+@pytest.mark.parametrize("avoid", [True, False])
+def test_a_hand_sent_up_through_a_shelf_stops_its_arm_at_the_obstacle_margin(tmp_path, avoid):
+    """The right hand commanded 20 cm up through a shelf 10 cm above it: with the shelf as an IK obstacle
+    every right-arm geom (fingers included) stops about `obstacle_min_distance` below it and never comes
+    nearer than `obstacle_guard_distance` (the hand's box face to face with the shelf), the hand having
+    risen to there; without, the arm is driven into the shelf (what tipped StoreCatFood's policies)."""
+    scene = _scene_with_a_shelf(tmp_path / "shelf.xml", 0.10)
+    env = AstribotEnv(scene, action_mode="ee", cameras=(), action_representation="ee_abs",
+                      ik_obstacles=("shelf",) if avoid else ())
+    env.reset(seed=0)
+    m, d = env.model, env.data
+    arm = [g for g in range(m.ngeom) if m.body(m.geom_bodyid[g]).name.startswith(("arm_right", "gripper_right"))
+           and (m.geom_contype[g] or m.geom_conaffinity[g])]  # the collision geoms, not the visual ones
+    shelf = m.geom("shelf").id
+    start = d.site_xpos[m.site("ee_right").id].copy()
+    action = env.controller.hold_action(d)
+    action[RIGHT][2] += 0.2
+    gaps = []
+    for _ in range(40):
+        env.step(action)
+        gaps.append(min(mujoco.mj_geomDistance(m, d, g, shelf, 0.5, None) for g in arm))
+    risen = d.site_xpos[m.site("ee_right").id][2] - start[2]
+    env.close()
+    config = WholeBodyIKConfig()
+    if avoid:
+        assert min(gaps) > config.obstacle_guard_distance - 0.003, min(gaps)  # the servos' tracking error
+        assert gaps[-1] < config.obstacle_min_distance + 0.01 and risen > 0.03  # it rose until stopped
+    else:
+        assert min(gaps) < 0.002
+
+
+def test_ik_obstacles_must_exist_and_stand_still():
+    with pytest.raises(ValueError, match="'no_such_geom' is not a geom"):
+        gym.make("Astribot/StoreCatFood-v0", cameras=(), ik_obstacles=("no_such_geom",))
+    with pytest.raises(ValueError, match="'door' is on body 'door', which moves"):
+        gym.make("Astribot/StoreCatFood-v0", cameras=(), ik_obstacles=("door",))
+
 
 def test_solvers_agree():
     """daqp (active set) and clarabel (interior point) move both end effectors the same way; the

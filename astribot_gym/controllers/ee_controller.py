@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import mujoco
 import numpy as np
@@ -16,6 +16,7 @@ from astribot_gym.controllers.base_command import BaseVelocityRamp, clip_base_ve
 from astribot_gym.controllers.posture_reference import PostureReference
 from astribot_gym.robot import S1
 from astribot_gym.wbc import WholeBodyIK, WholeBodyIKConfig
+from astribot_gym.wbc.obstacles import Obstacles
 from astribot_gym.wbc.whole_body_ik import IK_DOFS
 
 #: Per-step bound on an end-effector translation delta (m): 5 m/s relative to the base.
@@ -50,7 +51,8 @@ class EEController:
     velocities are the servo rates. The torso and head commands are posture targets (the head's a stiff
     one), approached by a `PostureReference` that respects the acceleration limits, which the IK may
     leave to reach the end-effector targets or to avoid a collision; the base follows its (ramped)
-    velocity command and carries the end-effector targets, which live in the base frame.
+    velocity command and carries the end-effector targets, which live in the base frame. `obstacles`
+    names static scene geoms the IK keeps the arms clear of (`wbc.obstacles`), placed at each reset.
     """
 
     def __init__(
@@ -58,6 +60,7 @@ class EEController:
         robot: S1,
         representation: str = "ee_delta_ego",
         config: WholeBodyIKConfig = WholeBodyIKConfig(),
+        obstacles: Sequence[str] = (),
     ):
         if representation not in cv.EE_REPRESENTATIONS:
             raise ValueError(f"representation must be one of {cv.EE_REPRESENTATIONS}, got {representation!r}")
@@ -66,7 +69,7 @@ class EEController:
             raise ValueError(f"rate_hz={config.rate_hz} must divide the physics rate ({round(1 / cv.PHYSICS_DT)} Hz)")
         self.robot = robot
         self.representation = representation
-        self.ik = WholeBodyIK(config)
+        self.ik = WholeBodyIK(config, obstacles=Obstacles(robot.model, obstacles) if obstacles else None)
         self._steps_per_solve = steps_per_solve
         self._base_ramp = BaseVelocityRamp()
 
@@ -110,6 +113,7 @@ class EEController:
         """Start from rest with the targets at the commanded configuration."""
         self._base_ramp.reset()
         self.ik.reset()
+        self.ik.place_obstacles(data)
         self.ee_targets = self.commanded_ee_poses(data)
         self.torso_target = self.robot.servo_targets(data)[3:7].copy()
         self._posture_reference.reset(self.robot.servo_targets(data)[3:9])

@@ -62,6 +62,8 @@ class AstribotEnv(gym.Env):
         init_keyframe: robot posture at reset: "home", "ready" or "squat".
         action_representation: end-effector representation of the "ee" mode.
         ik_config: whole-body IK settings of the "ee" mode (solver, rate, weights, margins).
+        ik_obstacles: names of static scene geoms the "ee" mode's IK keeps the arms clear of
+            (`wbc.obstacles`; a task env passes its task's `ik_obstacles`).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": cv.CONTROL_HZ}
@@ -79,6 +81,7 @@ class AstribotEnv(gym.Env):
         init_keyframe: str = "ready",
         action_representation: str = "ee_delta_ego",
         ik_config: WholeBodyIKConfig | None = None,
+        ik_obstacles: Sequence[str] = (),
     ):
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
@@ -97,7 +100,7 @@ class AstribotEnv(gym.Env):
         self.controller: JointController | EEController = (
             JointController(self.robot)
             if action_mode == "joint"
-            else EEController(self.robot, action_representation, ik_config or WholeBodyIKConfig())
+            else EEController(self.robot, action_representation, ik_config or WholeBodyIKConfig(), ik_obstacles)
         )
         self.action_space = self.controller.action_space
         self.render_mode = render_mode

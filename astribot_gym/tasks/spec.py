@@ -70,6 +70,8 @@ class TaskSpec:
             object poses in the base frame, mechanism joints), `observation.environment_state`.
         render_camera: the camera `render()` shows unless the env is made with another: the robot's
             `follow` view, or a scene camera where that view is blocked (e.g. by a wall).
+        ik_obstacles: static scene geoms (furniture the hands work next to) the whole-body IK keeps
+            the arms clear of (`wbc.obstacles`); an env made with `ik_obstacles=()` ignores them.
     """
 
     name: str
@@ -83,3 +85,4 @@ class TaskSpec:
     init_keyframe: str = "ready"
     environment_state: tuple["StateEntry", ...] = ()
     render_camera: str = "follow"
+    ik_obstacles: tuple[str, ...] = ()

@@ -376,4 +376,7 @@ TASK = TaskSpec(
     protocol=PAPER_RESULTS["StoreCatFood"].protocol,
     episode_seconds=60.0,
     environment_state=(BodyPose(BAG), BodyPose(CABINET), JointPosition(DOOR)),
+    # the cabinet's carcass (the door swings and is pushed shut): the expert's forearms passed 0.1-0.7 cm
+    # under the top at full depth, and a policy's hands 3-5 cm deeper pressed them into it and tipped
+    ik_obstacles=tuple(f"cabinet_{part}" for part in ("plinth", "bottom", "top", "left", "right", "back")),
 )

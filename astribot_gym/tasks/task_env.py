@@ -64,6 +64,7 @@ class TaskEnv(AstribotEnv):
         self.fail_on_tip = fail_on_tip
         kwargs.setdefault("init_keyframe", self.task.init_keyframe)
         kwargs.setdefault("render_camera", self.task.render_camera)
+        kwargs.setdefault("ik_obstacles", self.task.ik_obstacles)
         super().__init__(self.task.scene, action_mode=action_mode, **kwargs)
         self.ctx = TaskContext(self.model, self.data, self.robot, self.physics_log)
         self.tracker = SubtaskTracker(self.task.subtasks)

@@ -1,4 +1,4 @@
-"""Backtracking on the true (nonlinear) self-collision distances after an IK step."""
+"""Backtracking on the true (nonlinear) collision distances after an IK step."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 
 @numba.njit(cache=True)
 def _at_risk(xpos0: np.ndarray, xmat0: np.ndarray, xpos1: np.ndarray, xmat1: np.ndarray, geoms: np.ndarray,
-             rbound: np.ndarray, pair_geoms: np.ndarray, distances: np.ndarray, floor: float) -> np.ndarray:
-    """Indices of the pairs with distance - delta_1 - delta_2 < floor, delta_g the displacement bound of
+             rbound: np.ndarray, pair_geoms: np.ndarray, distances: np.ndarray, floor: np.ndarray) -> np.ndarray:
+    """Indices of the pairs p with distance - delta_1 - delta_2 < floor[p], delta_g the displacement bound of
     geom `geoms[g]` between poses 0 and 1 (see `CollisionStepGuard`)."""
     moved = np.empty(len(geoms))
     for i in range(len(geoms)):
@@ -23,7 +23,7 @@ def _at_risk(xpos0: np.ndarray, xmat0: np.ndarray, xpos1: np.ndarray, xmat1: np.
     out = np.empty(len(pair_geoms), np.int64)
     count = 0
     for p in range(len(pair_geoms)):
-        if distances[p] - moved[pair_geoms[p, 0]] - moved[pair_geoms[p, 1]] < floor:
+        if distances[p] - moved[pair_geoms[p, 0]] - moved[pair_geoms[p, 1]] < floor[p]:
             out[count] = p
             count += 1
     return out[:count]
@@ -41,7 +41,7 @@ class CollisionStepGuard:
 
     .. math:: d(q \oplus \alpha \Delta q) \ge \min(d_{floor},\ d(q)),
 
-    so no gap ends below `floor` unless it already was, and then it does not shrink.
+    so no gap ends below its pair's `floor` unless it already was, and then it does not shrink.
 
     Only pairs that can break the rule are evaluated. No point of a geom moves farther than
     :math:`\delta_g = \|\Delta x_g\| + 2 r_g \sin(\theta_g / 2)` (its centre's displacement plus the
@@ -53,18 +53,18 @@ class CollisionStepGuard:
     Args:
         model: the IK model.
         geom_id_pairs: (geom1, geom2) pairs to check (`CollisionLimit.pairs`).
-        floor: the distance (m) no step may end below.
+        floor: the distance (m) no step may end below: one for every pair, or one per pair.
         max_halvings: halvings tried before the step is dropped.
     """
 
     def __init__(
-        self, model: mujoco.MjModel, geom_id_pairs: np.ndarray, floor: float, max_halvings: int = 5
+        self, model: mujoco.MjModel, geom_id_pairs: np.ndarray, floor: float | np.ndarray, max_halvings: int = 5
     ):
         self.model = model
         self.data = mujoco.MjData(model)
         self.pairs = np.array(geom_id_pairs, dtype=np.int64).reshape(-1, 2)
         self._pair_list = [(int(a), int(b)) for a, b in self.pairs]
-        self.floor = floor
+        self.floor = np.broadcast_to(np.asarray(floor, dtype=np.float64), (len(self.pairs),)).copy()
         self.max_halvings = max_halvings
         self.geoms, local = np.unique(self.pairs, return_inverse=True)
         self._pair_geoms = local.reshape(-1, 2)
@@ -76,20 +76,20 @@ class CollisionStepGuard:
         """The largest tried fraction of the displacement `dq` (nv,) from the configuration of `data`
         (kinematics computed) that keeps the rule.
 
-        `distances` are the pairs' distances in `data`, exact below `floor` (a lower bound elsewhere):
-        `CollisionLimit.distances` of the same configuration.
+        `distances` are the pairs' distances in `data`, exact below their `floor` (a lower bound elsewhere):
+        the `CollisionLimit.distances` of the same configuration.
         """
-        model, trial, pairs = self.model, self.data, self._pair_list
-        required = np.minimum(distances, self.floor) - 1e-9
+        model, trial, pairs, floor = self.model, self.data, self._pair_list, self.floor
+        required = np.minimum(distances, floor) - 1e-9
         for k in range(self.max_halvings + 1):
             alpha = 0.5**k
             trial.qpos[:] = data.qpos
             mujoco.mj_integratePos(model, trial.qpos, dq, alpha)
             mujoco.mj_kinematics(model, trial)
             at_risk = _at_risk(data.geom_xpos, data.geom_xmat, trial.geom_xpos, trial.geom_xmat, self.geoms,
-                               self._rbound, self._pair_geoms, distances, self.floor)
+                               self._rbound, self._pair_geoms, distances, floor)
             if all(
-                mujoco.mj_geomDistance(model, trial, *pairs[i], self.floor, None) >= required[i]
+                mujoco.mj_geomDistance(model, trial, *pairs[i], floor[i], None) >= required[i]
                 for i in at_risk.tolist()
             ):
                 self.backoffs += k > 0

@@ -34,6 +34,13 @@ class WholeBodyIKConfig:
         collision_guard_distance: the true self-collision distance no IK step may end below (m), kept by
             `CollisionStepGuard` where the linearized limit is not enough (boxes pressed together).
         floor_min_distance: distance kept between the arms (fingertips included) and the floor (m).
+        obstacle_min_distance: distance kept between the arms (fingertips included) and the scene's
+            static obstacles (a task's `ik_obstacles`, m). The IK runs on the commanded configuration:
+            the margin covers the servos' tracking error, so a hand sent too deep under a cabinet top
+            stops short instead of pressing a forearm into the top (200-280 N, enough to lift the
+            wheels: `state` policies on StoreCatFood, runs up to `state_v38`).
+        obstacle_guard_distance: the true arm-obstacle distance no IK step may end below (m), kept by
+            `CollisionStepGuard` (a hand's box turning about its closest point under a shelf).
         collision_rate: how fast (1/s) two geoms may close their remaining gap: approach speed <=
             collision_rate * (distance - collision_min_distance). mink bounds a solve's displacement by
             gain * gap / dt, so the gain passed to it is collision_rate / rate_hz**2 (a closing of
@@ -60,6 +67,8 @@ class WholeBodyIKConfig:
     arm_acceleration_time: float = 0.06
     collision_min_distance: float = 0.03
     floor_min_distance: float = 0.005
+    obstacle_min_distance: float = 0.02
+    obstacle_guard_distance: float = 0.015
     collision_detection_distance: float = 0.2
     collision_guard_distance: float = 0.025
     collision_rate: float = 20.0

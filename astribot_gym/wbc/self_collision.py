@@ -41,3 +41,10 @@ def self_collision_pairs(model: mujoco.MjModel) -> list[tuple[list[str], list[st
 def floor_pairs(model: mujoco.MjModel) -> list[tuple[list[str], list[str]]]:
     """Both arms against the IK model's floor plane."""
     return [([f"{side}_{g}" for g in ARM_GEOMS], ["floor"]) for side in ("left", "right")]
+
+
+def obstacle_pairs(model: mujoco.MjModel, obstacles: list[str]) -> list[tuple[list[str], list[str]]]:
+    """Both arms against the IK model's obstacle geoms `obstacles` (`obstacles.Obstacles.copy_names`)."""
+    for name in obstacles:
+        model.geom(name)  # raises KeyError for a missing geom
+    return [([f"{side}_{g}" for g in ARM_GEOMS], list(obstacles)) for side in ("left", "right")]

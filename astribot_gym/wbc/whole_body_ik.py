@@ -20,7 +20,8 @@ from astribot_gym.wbc.collision_step_guard import CollisionStepGuard
 from astribot_gym.wbc.com_tipping_limit import ComTippingLimit
 from astribot_gym.wbc.config import WholeBodyIKConfig
 from astribot_gym.wbc.joint_box_limit import JointBoxLimit
-from astribot_gym.wbc.self_collision import floor_pairs, self_collision_pairs
+from astribot_gym.wbc.obstacles import Obstacles
+from astribot_gym.wbc.self_collision import floor_pairs, obstacle_pairs, self_collision_pairs
 
 #: The DoF the IK moves: torso, head and both arms. Base and fingers are inputs.
 IK_DOFS = cv.TORSO_DOFS + cv.HEAD_DOFS + cv.ARM_DOFS["left"] + cv.ARM_DOFS["right"]
@@ -32,9 +33,10 @@ IK_DOFS = cv.TORSO_DOFS + cv.HEAD_DOFS + cv.ARM_DOFS["left"] + cv.ARM_DOFS["righ
 GRIPPER_ENVELOPE = ((0.0675, 0.043, 0.0135), (0.0, -0.172, 0.0))
 
 
-def ik_model() -> mujoco.MjModel:
+def ik_model(obstacles: Obstacles | None = None) -> mujoco.MjModel:
     """The S1 for the IK: on the floor plane (z = 0, as in every scene), with a gripper envelope box on
-    each link_7 (see GRIPPER_ENVELOPE) and without the finger coupling equalities (kinematics need none).
+    each link_7 (see GRIPPER_ENVELOPE), without the finger coupling equalities (kinematics need none),
+    and with copies of the scene's `obstacles` on its world body (placed by `WholeBodyIK.place_obstacles`).
     """
     spec = mujoco.MjSpec.from_file(str(ROBOT_XML))
     for equality in list(spec.equalities):
@@ -48,6 +50,8 @@ def ik_model() -> mujoco.MjModel:
     spec.worldbody.add_geom(
         name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05], contype=2, conaffinity=1
     )
+    if obstacles is not None:
+        obstacles.add_to(spec)
     return spec.compile()
 
 
@@ -62,8 +66,9 @@ class WholeBodyIK:
     with frame tasks :math:`e_a` for ``ee_left`` / ``ee_right`` (world-frame targets), a posture task
     pulling torso and head to their commanded posture and the arms to a nominal posture, and LM damping,
     subject to the joint range, velocity (fact-table) and acceleration limits (`JointBoxLimit`: the
-    QP's variable bounds), collision avoidance between the arm, torso, head and base geoms
-    and between the arms and the floor (`CollisionLimit`), and `ComTippingLimit`. Base pose
+    QP's variable bounds), collision avoidance between the arm, torso, head and base geoms, between
+    the arms and the floor and between the arms and the scene's static `obstacles` (`CollisionLimit`),
+    and `ComTippingLimit`. Base pose
     and fingers are frozen at their given values, so the QP is assembled over the 20 free DoF (the
     objective `mink.build_ik` would build, restricted to them) before DAQP (called directly) or another
     qpsolvers backend solves it; general rows that no step within the bounds can violate are dropped.
@@ -72,13 +77,17 @@ class WholeBodyIK:
     Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
     harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
     limit needs brake harder; if that fails too, the step returns zero velocity (hold) and counts a
-    failure. Last, `CollisionStepGuard` shortens the step if the true (nonlinear) self-collision
-    distances would end below `collision_guard_distance`.
+    failure. Last, `CollisionStepGuard` shortens the step if the true (nonlinear) self-collision or
+    obstacle distances would end below `collision_guard_distance` or `obstacle_guard_distance`.
     """
 
-    def __init__(self, config: WholeBodyIKConfig = WholeBodyIKConfig(), model: mujoco.MjModel | None = None):
+    def __init__(self, config: WholeBodyIKConfig = WholeBodyIKConfig(), model: mujoco.MjModel | None = None,
+                 obstacles: Obstacles | None = None):
+        """`model`: an IK model (default `ik_model(obstacles)`); `obstacles`: scene geoms to keep the arms
+        `config.obstacle_min_distance` from, placed at each episode's start by `place_obstacles`."""
         self.config = config
-        self.model = model if model is not None else ik_model()
+        self.obstacles = obstacles
+        self.model = model if model is not None else ik_model(obstacles)
         m = self.model
         if config.solver not in qpsolvers.available_solvers:
             raise ValueError(f"QP solver {config.solver!r} is not installed; have {qpsolvers.available_solvers}")
@@ -113,7 +122,6 @@ class WholeBodyIK:
             minimum_distance_from_collisions=config.collision_min_distance,
             collision_detection_distance=config.collision_detection_distance,
         )
-        self.collision_guard = CollisionStepGuard(m, self.self_collision.pairs, config.collision_guard_distance)
         #: Limits with general rows (the joint limits are the QP's bounds).
         self.limits = [
             self.self_collision,
@@ -126,6 +134,22 @@ class WholeBodyIK:
             ),
             self.com_limit,
         ]
+        #: The limits whose pairs `CollisionStepGuard` checks, and each one's guard distance.
+        self._guarded = [(self.self_collision, config.collision_guard_distance)]
+        if obstacles is not None and obstacles.names:
+            obstacle_limit = CollisionLimit(
+                m,
+                obstacle_pairs(m, obstacles.copy_names),
+                gain=config.collision_rate / config.rate_hz**2,
+                minimum_distance_from_collisions=config.obstacle_min_distance,
+                collision_detection_distance=config.collision_detection_distance,
+            )
+            self.limits.insert(2, obstacle_limit)
+            self._guarded.append((obstacle_limit, config.obstacle_guard_distance))
+        self.collision_guard = CollisionStepGuard(
+            m, np.vstack([limit.pairs for limit, _ in self._guarded]),
+            np.concatenate([np.full(len(limit.pairs), floor) for limit, floor in self._guarded]),
+        )
         #: Counters: solves, solves that needed the braking fallback, and solves that held (no solution).
         self.solves = 0
         self.braking_fallbacks = 0
@@ -134,6 +158,12 @@ class WholeBodyIK:
     def reset(self) -> None:
         """Forget the previous velocity (the acceleration limit restarts from rest)."""
         self.joint_limits.reset()
+
+    def place_obstacles(self, scene_data: mujoco.MjData) -> None:
+        """Put the obstacles where they stand in the scene (`scene_data` after `mj_forward`, e.g. at reset,
+        once the task has placed its furniture)."""
+        if self.obstacles is not None:
+            self.obstacles.place(self.model, scene_data)
 
     def solve(
         self,
@@ -173,7 +203,8 @@ class WholeBodyIK:
             x = np.zeros(len(self.free_dofs))
         step = np.zeros(self.model.nv)
         step[self.free_dofs] = x
-        fraction = self.collision_guard.step_fraction(configuration.data, step, self.self_collision.distances)
+        distances = np.concatenate([limit.distances for limit, _ in self._guarded])
+        fraction = self.collision_guard.step_fraction(configuration.data, step, distances)
         velocity = x * fraction / dt
         self.joint_limits.record(velocity)
         return velocity
