@@ -402,6 +402,39 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     assert min(hand_room) >= 0.02
 
 
+def _insert_off(error_cm: tuple[float, float, float], **env_kwargs) -> dict:
+    """The StoreCatFood expert (seed 1) with both hands' insertion targets displaced by `error_cm`, until
+    the pouch is stored or the episode ends; the last info."""
+    from astribot_gym.tasks.store_cat_food import StoreCatFoodExpert
+
+    env = gym.make("Astribot/StoreCatFood-v0", cameras=(), **env_kwargs)
+    obs, info = env.reset(seed=1)
+    expert = StoreCatFoodExpert()
+    expert.insert_error = np.array(error_cm) / 100
+    expert.reset(env, seed=1)
+    terminated = truncated = False
+    while not (terminated or truncated) and info.get("subtasks", {}).get("store") != "success":
+        obs, _, terminated, truncated, info = env.step(expert.act(obs))
+    env.close()
+    return info
+
+
+def test_hands_sent_too_deep_into_the_cabinet_stop_short_of_its_top_and_store_the_pouch():
+    """A policy's hands 5 cm deeper than the demonstrations' pressed the forearms into the cabinet top
+    (200-280 N) and tipped the robot; the IK keeps the arms 2 cm off the cabinet (`ik_obstacles`)."""
+    info = _insert_off((5.0, 0.0, 0.0))
+    assert not info["tipped"] and info["subtasks"]["store"] == "success"
+
+
+@pytest.mark.parametrize("held", [True, pytest.param(False, marks=pytest.mark.slow)])
+def test_a_pouch_set_down_too_low_is_not_pressed_into_the_cabinet_floor(held):
+    """Hands 5 cm below the demonstrations' set-down pressed the held pouch into the cabinet floor
+    (300-400 N) and tipped the robot: with the pouch kept off the cabinet while held (`ik_held`) the robot
+    stays on its wheels; without, it tips."""
+    info = _insert_off((0.0, 0.0, -5.0), **({} if held else {"ik_held": ()}))
+    assert info["tipped"] is not held
+
+
 def test_door_open_and_closed(cat_food):
     env = cat_food
     closed = P.JointBelow("door", 0.1)

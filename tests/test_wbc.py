@@ -272,11 +272,13 @@ def test_a_hand_sent_up_through_a_shelf_stops_its_arm_at_the_obstacle_margin(tmp
         assert min(gaps) < 0.002
 
 
-def test_ik_obstacles_must_exist_and_stand_still():
+def test_ik_obstacles_must_exist_and_stand_still_and_held_objects_exist():
     with pytest.raises(ValueError, match="'no_such_geom' is not a geom"):
         gym.make("Astribot/StoreCatFood-v0", cameras=(), ik_obstacles=("no_such_geom",))
     with pytest.raises(ValueError, match="'door' is on body 'door', which moves"):
         gym.make("Astribot/StoreCatFood-v0", cameras=(), ik_obstacles=("door",))
+    with pytest.raises(ValueError, match="held object 'no_such_body' is not a body"):
+        gym.make("Astribot/StoreCatFood-v0", cameras=(), ik_held=("no_such_body",))
 
 
 def test_solvers_agree():

@@ -16,6 +16,7 @@ from astribot_gym.controllers.base_command import BaseVelocityRamp, clip_base_ve
 from astribot_gym.controllers.posture_reference import PostureReference
 from astribot_gym.robot import S1
 from astribot_gym.wbc import WholeBodyIK, WholeBodyIKConfig
+from astribot_gym.wbc.held_objects import HeldObjects
 from astribot_gym.wbc.obstacles import Obstacles
 from astribot_gym.wbc.whole_body_ik import IK_DOFS
 
@@ -52,7 +53,9 @@ class EEController:
     one), approached by a `PostureReference` that respects the acceleration limits, which the IK may
     leave to reach the end-effector targets or to avoid a collision; the base follows its (ramped)
     velocity command and carries the end-effector targets, which live in the base frame. `obstacles`
-    names static scene geoms the IK keeps the arms clear of (`wbc.obstacles`), placed at each reset.
+    names static scene geoms the IK keeps the arms clear of (`wbc.obstacles`), placed at each reset;
+    `held` names bodies the hands may carry, kept clear of them while grasped (`wbc.held_objects`; the
+    owner of the scene reports grasps through `ik.grasp`).
     """
 
     def __init__(
@@ -61,6 +64,7 @@ class EEController:
         representation: str = "ee_delta_ego",
         config: WholeBodyIKConfig = WholeBodyIKConfig(),
         obstacles: Sequence[str] = (),
+        held: Sequence[str] = (),
     ):
         if representation not in cv.EE_REPRESENTATIONS:
             raise ValueError(f"representation must be one of {cv.EE_REPRESENTATIONS}, got {representation!r}")
@@ -69,7 +73,8 @@ class EEController:
             raise ValueError(f"rate_hz={config.rate_hz} must divide the physics rate ({round(1 / cv.PHYSICS_DT)} Hz)")
         self.robot = robot
         self.representation = representation
-        self.ik = WholeBodyIK(config, obstacles=Obstacles(robot.model, obstacles) if obstacles else None)
+        self.ik = WholeBodyIK(config, obstacles=Obstacles(robot.model, obstacles) if obstacles else None,
+                              held=HeldObjects(robot.model, held) if held else None)
         self._steps_per_solve = steps_per_solve
         self._base_ramp = BaseVelocityRamp()
 

@@ -64,6 +64,8 @@ class AstribotEnv(gym.Env):
         ik_config: whole-body IK settings of the "ee" mode (solver, rate, weights, margins).
         ik_obstacles: names of static scene geoms the "ee" mode's IK keeps the arms clear of
             (`wbc.obstacles`; a task env passes its task's `ik_obstacles`).
+        ik_held: names of scene bodies the hands may carry, kept clear of the obstacles while grasped
+            (`wbc.held_objects`; a task env passes its task's `ik_held` and reports the grasps).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": cv.CONTROL_HZ}
@@ -82,6 +84,7 @@ class AstribotEnv(gym.Env):
         action_representation: str = "ee_delta_ego",
         ik_config: WholeBodyIKConfig | None = None,
         ik_obstacles: Sequence[str] = (),
+        ik_held: Sequence[str] = (),
     ):
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
@@ -100,7 +103,8 @@ class AstribotEnv(gym.Env):
         self.controller: JointController | EEController = (
             JointController(self.robot)
             if action_mode == "joint"
-            else EEController(self.robot, action_representation, ik_config or WholeBodyIKConfig(), ik_obstacles)
+            else EEController(self.robot, action_representation, ik_config or WholeBodyIKConfig(), ik_obstacles,
+                             ik_held)
         )
         self.action_space = self.controller.action_space
         self.render_mode = render_mode

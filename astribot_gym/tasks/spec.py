@@ -72,6 +72,8 @@ class TaskSpec:
             `follow` view, or a scene camera where that view is blocked (e.g. by a wall).
         ik_obstacles: static scene geoms (furniture the hands work next to) the whole-body IK keeps
             the arms clear of (`wbc.obstacles`); an env made with `ik_obstacles=()` ignores them.
+        ik_held: bodies the hands carry near the obstacles: while a hand grasps one, the IK keeps it
+            clear of them too (`wbc.held_objects`; `ik_held=()` turns it off).
     """
 
     name: str
@@ -86,3 +88,4 @@ class TaskSpec:
     environment_state: tuple["StateEntry", ...] = ()
     render_camera: str = "follow"
     ik_obstacles: tuple[str, ...] = ()
+    ik_held: tuple[str, ...] = ()

@@ -379,4 +379,6 @@ TASK = TaskSpec(
     # the cabinet's carcass (the door swings and is pushed shut): the expert's forearms passed 0.1-0.7 cm
     # under the top at full depth, and a policy's hands 3-5 cm deeper pressed them into it and tipped
     ik_obstacles=tuple(f"cabinet_{part}" for part in ("plinth", "bottom", "top", "left", "right", "back")),
+    # a policy's hands 2-3 cm low pressed the held pouch into the cabinet's floor with 300-400 N and tipped
+    ik_held=(BAG,),
 )

@@ -8,6 +8,7 @@ import numpy as np
 from gymnasium import spaces
 
 from astribot_gym import conventions as cv
+from astribot_gym.controllers import EEController
 from astribot_gym.envs.astribot_env import AstribotEnv
 from astribot_gym.robot import load_model
 from astribot_gym.tasks import get_task
@@ -65,6 +66,8 @@ class TaskEnv(AstribotEnv):
         kwargs.setdefault("init_keyframe", self.task.init_keyframe)
         kwargs.setdefault("render_camera", self.task.render_camera)
         kwargs.setdefault("ik_obstacles", self.task.ik_obstacles)
+        kwargs.setdefault("ik_held", self.task.ik_held)
+        self._ik_held = tuple(kwargs["ik_held"])
         super().__init__(self.task.scene, action_mode=action_mode, **kwargs)
         self.ctx = TaskContext(self.model, self.data, self.robot, self.physics_log)
         self.tracker = SubtaskTracker(self.task.subtasks)
@@ -98,6 +101,16 @@ class TaskEnv(AstribotEnv):
         self.tracker.reset(self.ctx)
         self._steps = 0
         return obs, self._info()
+
+    def actuate(self, action: object, physics_steps: int = cv.PHYSICS_STEPS_PER_CONTROL) -> np.ndarray:
+        """`AstribotEnv.actuate`, having told the IK which held object (`ik_held`) each hand holds (a
+        finger pad on it: as it is set down one pad loses it now and then, and that hand still pushes
+        it) and where it is."""
+        if self._ik_held and isinstance(self.controller, EEController):
+            for arm in cv.ARMS:
+                body = next((b for b in self._ik_held if self.ctx.pads_touching(b, arm)), None)
+                self.controller.ik.grasp(arm, body, self.data)
+        return super().actuate(action, physics_steps)
 
     def _initialize_episode(self) -> None:
         self.ctx.reset()

@@ -41,6 +41,9 @@ class WholeBodyIKConfig:
             wheels: `state` policies on StoreCatFood, runs up to `state_v38`).
         obstacle_guard_distance: the true arm-obstacle distance no IK step may end below (m), kept by
             `CollisionStepGuard` (a hand's box turning about its closest point under a shelf).
+        held_min_distance / held_guard_distance: the same for an object a hand holds (a task's
+            `ik_held`) against the obstacles (m): small, as a held object is set down on them; released
+            from 5 mm a body falls at 0.31 m/s, inside the tasks' 0.5 m/s for a gentle placement.
         collision_rate: how fast (1/s) two geoms may close their remaining gap: approach speed <=
             collision_rate * (distance - collision_min_distance). mink bounds a solve's displacement by
             gain * gap / dt, so the gain passed to it is collision_rate / rate_hz**2 (a closing of
@@ -69,6 +72,8 @@ class WholeBodyIKConfig:
     floor_min_distance: float = 0.005
     obstacle_min_distance: float = 0.02
     obstacle_guard_distance: float = 0.015
+    held_min_distance: float = 0.005
+    held_guard_distance: float = 0.003
     collision_detection_distance: float = 0.2
     collision_guard_distance: float = 0.025
     collision_rate: float = 20.0

@@ -16,7 +16,7 @@ import numpy as np
 
 PREFIX = "obstacle_"
 #: Geom types with a size MuJoCo's distance query can use without the scene's assets.
-_PRIMITIVES = {int(t) for t in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE,
+PRIMITIVES = {int(t) for t in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE,
                                  mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_ELLIPSOID)}
 
 
@@ -34,7 +34,7 @@ class Obstacles:
             geom = mujoco.mj_name2id(scene, mujoco.mjtObj.mjOBJ_GEOM, name)
             if geom < 0:
                 raise ValueError(f"IK obstacle {name!r} is not a geom of the scene")
-            if int(scene.geom_type[geom]) not in _PRIMITIVES:
+            if int(scene.geom_type[geom]) not in PRIMITIVES:
                 raise ValueError(f"IK obstacle {name!r} must be a box, sphere, capsule, cylinder or ellipsoid")
             body = int(scene.geom_bodyid[geom])
             while body != 0:

@@ -19,6 +19,7 @@ from astribot_gym.wbc.collision_limit import CollisionLimit
 from astribot_gym.wbc.collision_step_guard import CollisionStepGuard
 from astribot_gym.wbc.com_tipping_limit import ComTippingLimit
 from astribot_gym.wbc.config import WholeBodyIKConfig
+from astribot_gym.wbc.held_objects import HeldObjects
 from astribot_gym.wbc.joint_box_limit import JointBoxLimit
 from astribot_gym.wbc.obstacles import Obstacles
 from astribot_gym.wbc.self_collision import floor_pairs, obstacle_pairs, self_collision_pairs
@@ -33,10 +34,11 @@ IK_DOFS = cv.TORSO_DOFS + cv.HEAD_DOFS + cv.ARM_DOFS["left"] + cv.ARM_DOFS["righ
 GRIPPER_ENVELOPE = ((0.0675, 0.043, 0.0135), (0.0, -0.172, 0.0))
 
 
-def ik_model(obstacles: Obstacles | None = None) -> mujoco.MjModel:
+def ik_model(obstacles: Obstacles | None = None, held: HeldObjects | None = None) -> mujoco.MjModel:
     """The S1 for the IK: on the floor plane (z = 0, as in every scene), with a gripper envelope box on
     each link_7 (see GRIPPER_ENVELOPE), without the finger coupling equalities (kinematics need none),
-    and with copies of the scene's `obstacles` on its world body (placed by `WholeBodyIK.place_obstacles`).
+    with copies of the scene's `obstacles` on its world body (placed by `WholeBodyIK.place_obstacles`)
+    and of the `held` objects on each link_7 (placed by `WholeBodyIK.grasp`).
     """
     spec = mujoco.MjSpec.from_file(str(ROBOT_XML))
     for equality in list(spec.equalities):
@@ -52,6 +54,8 @@ def ik_model(obstacles: Obstacles | None = None) -> mujoco.MjModel:
     )
     if obstacles is not None:
         obstacles.add_to(spec)
+    if held is not None:
+        held.add_to(spec)
     return spec.compile()
 
 
@@ -67,8 +71,8 @@ class WholeBodyIK:
     pulling torso and head to their commanded posture and the arms to a nominal posture, and LM damping,
     subject to the joint range, velocity (fact-table) and acceleration limits (`JointBoxLimit`: the
     QP's variable bounds), collision avoidance between the arm, torso, head and base geoms, between
-    the arms and the floor and between the arms and the scene's static `obstacles` (`CollisionLimit`),
-    and `ComTippingLimit`. Base pose
+    the arms and the floor, between the arms and the scene's static `obstacles` and between the objects
+    the hands hold (`held`) and the obstacles (`CollisionLimit`), and `ComTippingLimit`. Base pose
     and fingers are frozen at their given values, so the QP is assembled over the 20 free DoF (the
     objective `mink.build_ik` would build, restricted to them) before DAQP (called directly) or another
     qpsolvers backend solves it; general rows that no step within the bounds can violate are dropped.
@@ -77,17 +81,21 @@ class WholeBodyIK:
     Fallbacks, in order: if the acceleration bound makes the QP infeasible (a safety limit demands a
     harder stop), it is solved again with slack on the acceleration bound, so only the DoF the safety
     limit needs brake harder; if that fails too, the step returns zero velocity (hold) and counts a
-    failure. Last, `CollisionStepGuard` shortens the step if the true (nonlinear) self-collision or
-    obstacle distances would end below `collision_guard_distance` or `obstacle_guard_distance`.
+    failure. Last, `CollisionStepGuard` shortens the step if the true (nonlinear) self-collision,
+    obstacle or held-object distances would end below `collision_guard_distance`,
+    `obstacle_guard_distance` or `held_guard_distance`.
     """
 
     def __init__(self, config: WholeBodyIKConfig = WholeBodyIKConfig(), model: mujoco.MjModel | None = None,
-                 obstacles: Obstacles | None = None):
-        """`model`: an IK model (default `ik_model(obstacles)`); `obstacles`: scene geoms to keep the arms
-        `config.obstacle_min_distance` from, placed at each episode's start by `place_obstacles`."""
+                 obstacles: Obstacles | None = None, held: HeldObjects | None = None):
+        """`model`: an IK model (default `ik_model(obstacles, held)`); `obstacles`: scene geoms to keep the
+        arms `config.obstacle_min_distance` from, placed at each episode's start by `place_obstacles`;
+        `held`: bodies the hands may carry, kept `config.held_min_distance` from the obstacles while an
+        arm grasps one (`grasp`)."""
         self.config = config
         self.obstacles = obstacles
-        self.model = model if model is not None else ik_model(obstacles)
+        self.held = held
+        self.model = model if model is not None else ik_model(obstacles, held)
         m = self.model
         if config.solver not in qpsolvers.available_solvers:
             raise ValueError(f"QP solver {config.solver!r} is not installed; have {qpsolvers.available_solvers}")
@@ -146,6 +154,25 @@ class WholeBodyIK:
             )
             self.limits.insert(2, obstacle_limit)
             self._guarded.append((obstacle_limit, config.obstacle_guard_distance))
+        #: (arm, body) -> the limit between that arm's copies of the held body and the obstacles, used
+        #: while the arm grasps the body, and the slice of its pairs in the step guard.
+        self._held_limits: dict[tuple[str, str], tuple[CollisionLimit, slice]] = {}
+        if held is not None and obstacles is not None and obstacles.names:
+            start = sum(len(limit.pairs) for limit, _ in self._guarded)
+            for arm in cv.ARMS:
+                for body in held.bodies:
+                    limit = CollisionLimit(
+                        m,
+                        [(held.copy_names(arm, body), obstacles.copy_names)],
+                        gain=config.collision_rate / config.rate_hz**2,
+                        minimum_distance_from_collisions=config.held_min_distance,
+                        collision_detection_distance=config.collision_detection_distance,
+                    )
+                    self._held_limits[arm, body] = (limit, slice(start, start + len(limit.pairs)))
+                    self._guarded.append((limit, -np.inf))  # no floor until grasped
+                    start += len(limit.pairs)
+        #: arm -> the held body it grasps (`grasp`)
+        self.grasped: dict[str, str] = {}
         self.collision_guard = CollisionStepGuard(
             m, np.vstack([limit.pairs for limit, _ in self._guarded]),
             np.concatenate([np.full(len(limit.pairs), floor) for limit, floor in self._guarded]),
@@ -156,8 +183,23 @@ class WholeBodyIK:
         self.failures = 0
 
     def reset(self) -> None:
-        """Forget the previous velocity (the acceleration limit restarts from rest)."""
+        """Forget the previous velocity (the acceleration limit restarts from rest) and what is held."""
         self.joint_limits.reset()
+        for arm in cv.ARMS:
+            self.grasp(arm, None, None)
+
+    def grasp(self, arm: str, body: str | None, scene_data: mujoco.MjData | None) -> None:
+        """`arm` holds the held object `body` (None: nothing), where it is in `scene_data`: its copies on
+        that hand move there and are kept `held_min_distance` from the obstacles until it lets go."""
+        previous = self.grasped.pop(arm, None)
+        if previous is not None and (arm, previous) in self._held_limits:
+            self.collision_guard.floor[self._held_limits[arm, previous][1]] = -np.inf
+        if body is None or self.held is None:
+            return
+        self.held.place(self.model, arm, body, scene_data)
+        self.grasped[arm] = body
+        if (arm, body) in self._held_limits:
+            self.collision_guard.floor[self._held_limits[arm, body][1]] = self.config.held_guard_distance
 
     def place_obstacles(self, scene_data: mujoco.MjData) -> None:
         """Put the obstacles where they stand in the scene (`scene_data` after `mj_forward`, e.g. at reset,
@@ -189,7 +231,8 @@ class WholeBodyIK:
             wxyz_xyz[4:] = position
             self.frame_tasks[arm].set_target(mink.SE3(wxyz_xyz))
         P, c = self._objective(q, posture)
-        inequalities = [limit.compute_qp_inequalities(configuration, dt) for limit in self.limits]
+        limits = self.limits + [self._held_limits[key][0] for key in self.grasped.items() if key in self._held_limits]
+        inequalities = [limit.compute_qp_inequalities(configuration, dt) for limit in limits]
         G = np.vstack([r.G for r in inequalities])
         h = np.concatenate([r.h for r in inequalities])
         lb, ub = self.joint_limits.bounds(q, dt)
