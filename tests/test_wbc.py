@@ -252,8 +252,9 @@ def test_a_hand_sent_up_through_a_shelf_stops_its_arm_at_the_obstacle_margin(tmp
                       ik_obstacles=("shelf",) if avoid else ())
     env.reset(seed=0)
     m, d = env.model, env.data
-    arm = [g for g in range(m.ngeom) if m.body(m.geom_bodyid[g]).name.startswith(("arm_right", "gripper_right"))
-           and (m.geom_contype[g] or m.geom_conaffinity[g])]  # the collision geoms, not the visual ones
+    arm = [g for g in range(m.ngeom)  # the right arm's collision geoms, not the visual ones
+           if m.body(m.geom_bodyid[g]).name.startswith(("arm_right", "gripper_right"))
+           and (m.geom_contype[g] or m.geom_conaffinity[g])]
     shelf = m.geom("shelf").id
     start = d.site_xpos[m.site("ee_right").id].copy()
     action = env.controller.hold_action(d)

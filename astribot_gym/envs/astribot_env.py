@@ -103,8 +103,8 @@ class AstribotEnv(gym.Env):
         self.controller: JointController | EEController = (
             JointController(self.robot)
             if action_mode == "joint"
-            else EEController(self.robot, action_representation, ik_config or WholeBodyIKConfig(), ik_obstacles,
-                             ik_held)
+            else EEController(self.robot, action_representation, ik_config or WholeBodyIKConfig(),
+                              ik_obstacles, ik_held)
         )
         self.action_space = self.controller.action_space
         self.render_mode = render_mode

@@ -379,6 +379,7 @@ TASK = TaskSpec(
     # the cabinet's carcass (the door swings and is pushed shut): the expert's forearms passed 0.1-0.7 cm
     # under the top at full depth, and a policy's hands 3-5 cm deeper pressed them into it and tipped
     ik_obstacles=tuple(f"cabinet_{part}" for part in ("plinth", "bottom", "top", "left", "right", "back")),
-    # a policy's hands 2-3 cm low pressed the held pouch into the cabinet's floor with 300-400 N and tipped
+    # hands 4-5 cm low pressed the held pouch into the cabinet's floor with 300-400 N and tipped the robot
+    # (the expert's set-down displaced, and a `state` policy's: run `state_v38`, seed 1000014)
     ik_held=(BAG,),
 )

@@ -103,12 +103,12 @@ class TaskEnv(AstribotEnv):
         return obs, self._info()
 
     def actuate(self, action: object, physics_steps: int = cv.PHYSICS_STEPS_PER_CONTROL) -> np.ndarray:
-        """`AstribotEnv.actuate`, having told the IK which held object (`ik_held`) each hand holds (a
-        finger pad on it: as it is set down one pad loses it now and then, and that hand still pushes
-        it) and where it is."""
+        """`AstribotEnv.actuate`, having told the IK which held object (`ik_held`) each hand holds and
+        where it is: any part of the hand on it (as it is set down the pads lose it now and then, and a
+        hand whose jaws have opened still pushes it down with its fingers)."""
         if self._ik_held and isinstance(self.controller, EEController):
             for arm in cv.ARMS:
-                body = next((b for b in self._ik_held if self.ctx.pads_touching(b, arm)), None)
+                body = next((b for b in self._ik_held if self.ctx.hand_touching(b, arm)), None)
                 self.controller.ik.grasp(arm, body, self.data)
         return super().actuate(action, physics_steps)
 

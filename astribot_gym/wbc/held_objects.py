@@ -4,9 +4,10 @@ An arm that holds a 2 kg pouch is as long as the pouch: kept clear of a cabinet 
 its hands may still press the pouch into the cabinet's floor or front edge (300-400 N through the pouch,
 enough to lift the wheels: `state` policies on StoreCatFood). Like a motion planner's attached collision
 objects, the IK model carries on each arm's link_7 a copy (type and size) of every collision geom of the
-bodies a task names (`TaskSpec.ik_held`), named `held_<arm>_<geom>`. While an arm grasps such a body
-(`place`, every servo tick, from the simulation), its copies sit where the body's geoms are relative to
-that hand, and the IK keeps them `held_min_distance` from the obstacles; otherwise they are left out.
+bodies a task names (`TaskSpec.ik_held`), named `held_<arm>_<geom>`. While a hand holds or pushes such a
+body (`WholeBodyIK.grasp`: the task env reports every servo tick which body each hand touches), that
+hand's copies sit where the body's geoms are relative to it (`place`), and the IK keeps them
+`held_min_distance` from the obstacles; otherwise they are left out.
 """
 
 from __future__ import annotations

@@ -16,8 +16,9 @@ import numpy as np
 
 PREFIX = "obstacle_"
 #: Geom types with a size MuJoCo's distance query can use without the scene's assets.
-PRIMITIVES = {int(t) for t in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE,
-                                 mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_ELLIPSOID)}
+PRIMITIVES = {int(t) for t in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE,
+                                mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_CYLINDER,
+                                mujoco.mjtGeom.mjGEOM_ELLIPSOID)}
 
 
 class Obstacles:
@@ -35,12 +36,13 @@ class Obstacles:
             if geom < 0:
                 raise ValueError(f"IK obstacle {name!r} is not a geom of the scene")
             if int(scene.geom_type[geom]) not in PRIMITIVES:
-                raise ValueError(f"IK obstacle {name!r} must be a box, sphere, capsule, cylinder or ellipsoid")
+                raise ValueError(f"IK obstacle {name!r} must be a box, sphere, capsule, cylinder or "
+                                 "ellipsoid")
             body = int(scene.geom_bodyid[geom])
             while body != 0:
                 if scene.body_dofnum[body] > 0 or scene.body_mocapid[body] >= 0:
-                    raise ValueError(f"IK obstacle {name!r} is on body {scene.body(body).name!r}, which moves; "
-                                     "obstacles must stand still during an episode")
+                    raise ValueError(f"IK obstacle {name!r} is on body {scene.body(body).name!r}, which "
+                                     "moves; obstacles must stand still during an episode")
                 body = int(scene.body_parentid[body])
             self.scene_ids.append(geom)
         self._types = [mujoco.mjtGeom(int(scene.geom_type[g])) for g in self.scene_ids]

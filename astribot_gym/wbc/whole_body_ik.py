@@ -231,7 +231,8 @@ class WholeBodyIK:
             wxyz_xyz[4:] = position
             self.frame_tasks[arm].set_target(mink.SE3(wxyz_xyz))
         P, c = self._objective(q, posture)
-        limits = self.limits + [self._held_limits[key][0] for key in self.grasped.items() if key in self._held_limits]
+        held = [self._held_limits[key][0] for key in self.grasped.items() if key in self._held_limits]
+        limits = self.limits + held
         inequalities = [limit.compute_qp_inequalities(configuration, dt) for limit in limits]
         G = np.vstack([r.G for r in inequalities])
         h = np.concatenate([r.h for r in inequalities])
