@@ -227,6 +227,7 @@ def test_hands_driven_into_each_other_stop_at_the_collision_margin():
     assert gaps[-1] < config.collision_min_distance + 0.01  # it was the collision limit that stopped them
     assert ik.failures == 0
 
+
 def _scene_with_a_shelf(path, height_above_hand: float):
     """The S1's empty room with a static 30 x 30 x 4 cm shelf whose underside is `height_above_hand` (m)
     above the right hand at reset (`ready`)."""

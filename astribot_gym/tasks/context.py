@@ -36,7 +36,8 @@ class TaskContext:
                 root = model.body_parentid[root]
             self._robot_body[b] = root == robot_root
         self._pads = {arm: {model.geom(f"{arm}_pad_{f}").id for f in "lr"} for arm in cv.ARMS}
-        self._hand_geoms = {arm: self._subtree_geoms(model, model.body(f"arm_{arm}_link_7").id) for arm in cv.ARMS}
+        self._hand_geoms = {arm: self._subtree_geoms(model, model.body(f"arm_{arm}_link_7").id)
+                            for arm in cv.ARMS}
         self._contacts_at = -1.0
         self._pairs: list[tuple[int, int]] = []
 
