@@ -54,8 +54,8 @@ class EEController:
     leave to reach the end-effector targets or to avoid a collision; the base follows its (ramped)
     velocity command and carries the end-effector targets, which live in the base frame. `obstacles`
     names static scene geoms the IK keeps the arms clear of (`wbc.obstacles`), placed at each reset;
-    `held` names bodies the hands may carry, kept clear of them while grasped (`wbc.held_objects`; the
-    owner of the scene reports grasps through `ik.grasp`).
+    `held` names bodies the hands may carry, kept clear of them while a hand touches one (checked at the
+    start of every step, `wbc.held_objects`).
     """
 
     def __init__(
@@ -73,8 +73,9 @@ class EEController:
             raise ValueError(f"rate_hz={config.rate_hz} must divide the physics rate ({round(1 / cv.PHYSICS_DT)} Hz)")
         self.robot = robot
         self.representation = representation
+        self.held = HeldObjects(robot.model, held) if held else None
         self.ik = WholeBodyIK(config, obstacles=Obstacles(robot.model, obstacles) if obstacles else None,
-                              held=HeldObjects(robot.model, held) if held else None)
+                              held=self.held)
         self._steps_per_solve = steps_per_solve
         self._base_ramp = BaseVelocityRamp()
 
@@ -171,6 +172,9 @@ class EEController:
         duration = physics_steps * cv.PHYSICS_DT
         a = validate_action(action, self.action_space, cv.EE_ACTION_NAMES)
         a[:3] = clip_base_velocity(a[:3])
+        if self.held is not None:
+            for arm, body in self.held.touching(data).items():
+                self.ik.grasp(arm, body, data)
         start = self.commanded_ee_poses(data)
         goal = {}
         for arm in cv.ARMS:

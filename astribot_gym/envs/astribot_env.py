@@ -64,8 +64,8 @@ class AstribotEnv(gym.Env):
         ik_config: whole-body IK settings of the "ee" mode (solver, rate, weights, margins).
         ik_obstacles: names of static scene geoms the "ee" mode's IK keeps the arms clear of
             (`wbc.obstacles`; a task env passes its task's `ik_obstacles`).
-        ik_held: names of scene bodies the hands may carry, kept clear of the obstacles while grasped
-            (`wbc.held_objects`; a task env passes its task's `ik_held` and reports the grasps).
+        ik_held: names of scene bodies the hands may carry, kept clear of the obstacles while a hand
+            touches one (`wbc.held_objects`; a task env passes its task's `ik_held`).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": cv.CONTROL_HZ}

@@ -36,18 +36,8 @@ class TaskContext:
                 root = model.body_parentid[root]
             self._robot_body[b] = root == robot_root
         self._pads = {arm: {model.geom(f"{arm}_pad_{f}").id for f in "lr"} for arm in cv.ARMS}
-        self._hand_geoms = {arm: self._subtree_geoms(model, model.body(f"arm_{arm}_link_7").id)
-                            for arm in cv.ARMS}
         self._contacts_at = -1.0
         self._pairs: list[tuple[int, int]] = []
-
-    @staticmethod
-    def _subtree_geoms(model: mujoco.MjModel, root: int) -> set[int]:
-        """The geoms of body `root` and of every body below it."""
-        inside = np.zeros(model.nbody, dtype=bool)
-        for b in range(model.nbody):  # a parent's id is below its children's
-            inside[b] = b == root or (b > 0 and inside[model.body_parentid[b]])
-        return {g for g in range(model.ngeom) if inside[model.geom_bodyid[g]]}
 
     def reset(self) -> None:
         self.memory.clear()
@@ -141,10 +131,6 @@ class TaskContext:
     def pads_touching(self, body: str, arm: str) -> int:
         """How many of `arm`'s two finger pads touch `body`."""
         return len(self._pads[arm] & self.geoms_touching(body))
-
-    def hand_touching(self, body: str, arm: str) -> bool:
-        """Whether any geom of `arm`'s hand (link_7, the gripper and its fingers) touches `body`."""
-        return not self._hand_geoms[arm].isdisjoint(self.geoms_touching(body))
 
     def is_robot_geom(self, geom: int) -> bool:
         return bool(self._robot_body[self.model.geom_bodyid[geom]])

@@ -8,7 +8,6 @@ import numpy as np
 from gymnasium import spaces
 
 from astribot_gym import conventions as cv
-from astribot_gym.controllers import EEController
 from astribot_gym.envs.astribot_env import AstribotEnv
 from astribot_gym.robot import load_model
 from astribot_gym.tasks import get_task
@@ -67,7 +66,6 @@ class TaskEnv(AstribotEnv):
         kwargs.setdefault("render_camera", self.task.render_camera)
         kwargs.setdefault("ik_obstacles", self.task.ik_obstacles)
         kwargs.setdefault("ik_held", self.task.ik_held)
-        self._ik_held = tuple(kwargs["ik_held"])
         super().__init__(self.task.scene, action_mode=action_mode, **kwargs)
         self.ctx = TaskContext(self.model, self.data, self.robot, self.physics_log)
         self.tracker = SubtaskTracker(self.task.subtasks)
@@ -101,16 +99,6 @@ class TaskEnv(AstribotEnv):
         self.tracker.reset(self.ctx)
         self._steps = 0
         return obs, self._info()
-
-    def actuate(self, action: object, physics_steps: int = cv.PHYSICS_STEPS_PER_CONTROL) -> np.ndarray:
-        """`AstribotEnv.actuate`, having told the IK which held object (`ik_held`) each hand holds and
-        where it is: any part of the hand on it (as it is set down the pads lose it now and then, and a
-        hand whose jaws have opened still pushes it down with its fingers)."""
-        if self._ik_held and isinstance(self.controller, EEController):
-            for arm in cv.ARMS:
-                body = next((b for b in self._ik_held if self.ctx.hand_touching(b, arm)), None)
-                self.controller.ik.grasp(arm, body, self.data)
-        return super().actuate(action, physics_steps)
 
     def _initialize_episode(self) -> None:
         self.ctx.reset()

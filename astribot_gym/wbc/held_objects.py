@@ -5,7 +5,8 @@ its hands may still press the pouch into the cabinet's floor or front edge (300-
 enough to lift the wheels: `state` policies on StoreCatFood). Like a motion planner's attached collision
 objects, the IK model carries on each arm's link_7 a copy (type and size) of every collision geom of the
 bodies a task names (`TaskSpec.ik_held`), named `held_<arm>_<geom>`. While a hand holds or pushes such a
-body (`WholeBodyIK.grasp`: the task env reports every servo tick which body each hand touches), that
+body (`touching`: any part of the hand on it, as the pads lose it now and then while it is set down and
+an opened hand still pushes it; the controller reports it to `WholeBodyIK.grasp` at every step), that
 hand's copies sit where the body's geoms are relative to it (`place`), and the IK keeps them
 `held_min_distance` from the obstacles; otherwise they are left out.
 """
@@ -49,6 +50,30 @@ class HeldObjects:
                                      "sphere, capsule, cylinder or ellipsoid")
             self.scene_geoms[name] = geoms
         self._scene = scene
+        #: geom -> index of the arm whose hand (link_7 and every body below it) it belongs to, else -1;
+        #: geom -> index in `bodies` of the held body it belongs to, else -1
+        self._hand_of = np.full(scene.ngeom, -1)
+        self._held_of = np.full(scene.ngeom, -1)
+        body_of = scene.geom_bodyid
+        for i, arm in enumerate(cv.ARMS):
+            inside = np.zeros(scene.nbody, dtype=bool)
+            for b in range(scene.nbody):  # a parent's id is below its children's
+                inside[b] = b == scene.body(_link(arm)).id or (b > 0 and inside[scene.body_parentid[b]])
+            self._hand_of[inside[body_of]] = i
+        for j, name in enumerate(self.bodies):
+            self._held_of[body_of == scene.body(name).id] = j
+
+    def touching(self, scene_data: mujoco.MjData) -> dict[str, str | None]:
+        """arm -> the first of `bodies` that some geom of that arm's hand touches in `scene_data`, or None."""
+        n = scene_data.ncon
+        g1, g2 = scene_data.contact.geom1[:n], scene_data.contact.geom2[:n]
+        hand = np.concatenate([self._hand_of[g1], self._hand_of[g2]])
+        held = np.concatenate([self._held_of[g2], self._held_of[g1]])
+        touched = {}
+        for i, arm in enumerate(cv.ARMS):
+            hits = held[(hand == i) & (held >= 0)]
+            touched[arm] = self.bodies[int(hits.min())] if len(hits) else None
+        return touched
 
     def copy_names(self, arm: str, body: str) -> list[str]:
         """The copies of `body`'s geoms on `arm`'s link_7 in the IK model."""
