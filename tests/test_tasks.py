@@ -366,12 +366,13 @@ def test_cat_food_expert_drives_off_as_the_pouch_comes_in_and_keeps_station_at_t
     env.close()
 
 
-def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_spare():
+def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_spare_and_sets_it_down():
     """A policy copying the insertion comes in a few centimetres off the demonstrations' heights: slid in
     3.5 cm above the cabinet floor, a `state` policy 3.4 cm low struck the floor's front edge and tipped
     (run `state_v23`). The expert crosses that edge with the pouch's bottom at least 4 cm above it and
     lowers it only over the floor, and its hands stay clear of the cabinet top until the pouch is over the
-    floor."""
+    floor. It sets the pouch down before the jaws open: let go 1.4 cm up, it fell at 0.50 m/s, the limit
+    of a gentle placement, and policies opening a little higher dropped it (run `state_v39`)."""
     import mujoco
 
     from astribot_gym import conventions as cv
@@ -389,9 +390,15 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     expert = StoreCatFoodExpert()
     expert.reset(env, seed=0)
     over_edge, hand_room, info = [], [], {"subtasks": {"store": "pending"}}
+    held_gap, speed_after = None, [0.0]  # the pouch over the cabinet floor as last held; its speed since
     while info["subtasks"]["store"] == "pending":
         obs, _, terminated, _, info = env.step(expert.act(obs))
         assert not terminated
+        if ctx.robot_touching(BAG):
+            held_gap = min(mujoco.mj_geomDistance(m, d, g, floor, 0.2, fromto) for g in bag_geoms)
+            speed_after = [0.0]
+        else:
+            speed_after.append(np.linalg.norm(ctx.samples(BAG, "vel"), axis=1).max())
         centre = ctx.position(BAG)[0] - m.body_pos[cabinet][0]
         if abs(centre) < half_depth and ctx.position(BAG)[2] > 0.2:  # the pouch's bottom spans the edge
             over_edge.append(min(mujoco.mj_geomDistance(m, d, g, floor, 0.2, fromto) for g in bag_geoms))
@@ -400,6 +407,7 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     assert info["subtasks"]["store"] == "success"
     assert len(over_edge) > 10 and min(over_edge) >= 0.04
     assert min(hand_room) >= 0.02
+    assert held_gap < 0.006 and max(speed_after) < 0.35
 
 
 def _insert_off(error_cm: tuple[float, float, float], **env_kwargs) -> dict:

@@ -173,9 +173,11 @@ class StoreCatFoodExpert(Expert):
     #: while the base still closes the last 8 cm.
     HOLD_TOLERANCE = 0.08
     #: The insertion (`insert`, m): the pouch's bottom above the cabinet floor as it slides in and where
-    #: it is let go; how far its centre is inside the front face where it starts down and where let go.
-    SLIDE_CLEARANCE, RELEASE_CLEARANCE = 0.07, 0.015
+    #: the slope down ends; how far its centre is inside the front face where it starts down and where
+    #: it is set down; how long it rests on the floor in the closed jaws before they open (s).
+    SLIDE_CLEARANCE, SLOPE_CLEARANCE = 0.07, 0.02
     OVER_LIP, DEPTH = 0.02, 0.10
+    SET_DOWN_SECONDS = 0.4
     #: The door sweep (`push_door`): how far from the door's outer face the hand comes down past its top edge
     #: (m), and how far ahead of the door the sweeping target runs (rad). Coming down 10 cm off the face, a
     #: hand 7 cm nearer landed on the top edge and tipped the robot; with a target following a fixed arc, a
@@ -269,8 +271,8 @@ class StoreCatFoodExpert(Expert):
 
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
         """Lower the pouch to SLIDE_CLEARANCE above the cabinet floor outside, slide it in level until its
-        centre is OVER_LIP inside the front face, then on down a slope to RELEASE_CLEARANCE, its centre
-        DEPTH inside, let go and draw the hands back out.
+        centre is OVER_LIP inside the front face, then on down a slope to SLOPE_CLEARANCE, its centre
+        DEPTH inside, set it down on the floor, let go and draw the hands back out.
 
         The hands rise toward the wrists (the forearms slope up at about 0.65 m per m), so the deeper the
         hands, the less room under the cabinet top: slid in level at 3.5 cm, the forearms met the top at
@@ -281,7 +283,14 @@ class StoreCatFoodExpert(Expert):
 
         The base keeps station meanwhile, correcting up to HOLD_TOLERANCE and the recorder's perturbation:
         the hands' goals are fixed to the cabinet, not to where the base stood as the insertion began (with
-        those, a base handing over 3 cm off let go of two pouches in 100 badly)."""
+        those, a base handing over 3 cm off let go of two pouches in 100 badly).
+
+        The pouch is then set down to where the IK's held-object limit keeps it
+        (`WholeBodyIKConfig.held_min_distance`: 5 mm, 4.4 mm under the servos' sag) and held still
+        SET_DOWN_SECONDS before the jaws open. Let go 1.4 cm up, as the expert once did, it fell at 0.50 m/s, the very
+        limit of a gentle placement, and `state` policies that opened the jaws 1-3 cm higher than
+        that, still moving down, dropped it (`dropped_or_tossed`) or let one side go first with it in
+        the air (`carried_with_one_arm`; run `state_v39`)."""
         start = s.ctx.in_base(s.ctx.position(CABINET))
         cabinet_floor = -s.env.model.body("base").pos[2] + CABINET_FLOOR
         bag_p, _ = s.ctx.pose_in_base(BAG)
@@ -307,10 +316,15 @@ class StoreCatFoodExpert(Expert):
         # from here on the base stands steady: perturbed, it dragged the pouch set down in the letting-go
         # jaws, and the door's sweep (its drive not converging) ran out of time
         s.steady = True
-        inside = shifted(self.DEPTH, self.RELEASE_CLEARANCE)
+        inside = shifted(self.DEPTH, self.SLOPE_CLEARANCE)
         yield from s.move(inside, speed=0.1, timeout=3.0, settle=None)
+        # down to where the IK's held-object limit holds it: a goal below that, left behind as the jaws
+        # open and the limit goes, drew the opened hands down at once (a -470 N wheel load requirement)
+        set_down = shifted(self.DEPTH, s.controller.ik.config.held_min_distance)
+        yield from s.move(set_down, speed=0.05, timeout=2.0, settle=(0.01, 0.1))
+        yield from s.wait(self.SET_DOWN_SECONDS)
         yield from s.grip({"left": 0.0, "right": 0.0}, seconds=0.5)
-        back = shifted(bag_p[0] - start[0] - 0.05, self.RELEASE_CLEARANCE + 0.07)
+        back = shifted(bag_p[0] - start[0] - 0.05, self.SLOPE_CLEARANCE + 0.07)
         yield from s.move(back, speed=0.15, timeout=6.0, settle=(0.03, 0.2))
 
     def close_door(self, s: Skills) -> Iterator[np.ndarray]:

@@ -42,8 +42,11 @@ class WholeBodyIKConfig:
         obstacle_guard_distance: the true arm-obstacle distance no IK step may end below (m), kept by
             `CollisionStepGuard` (a hand's box turning about its closest point under a shelf).
         held_min_distance / held_guard_distance: the same for an object a hand holds (a task's
-            `ik_held`) against the obstacles (m): small, as a held object is set down on them; released
-            from 5 mm a body falls at 0.31 m/s, inside the tasks' 0.5 m/s for a gentle placement.
+            `ik_held`) against the obstacles (m): small, as a held object is set down on them (let go
+            1.4 cm up, a body falls at 0.5 m/s, the tasks' limit for a gentle placement; from here, it
+            hangs 4.4 mm up under 0.6 mm of servo sag), but not zero: at 0 mm StoreCatFood's expert
+            sent 5 cm too low tipped the robot (presumably the touching pouch slips up in the jaws,
+            its copy with it, and the hands follow it down).
         collision_rate: how fast (1/s) two geoms may close their remaining gap: approach speed <=
             collision_rate * (distance - collision_min_distance). mink bounds a solve's displacement by
             gain * gap / dt, so the gain passed to it is collision_rate / rate_hz**2 (a closing of
