@@ -61,8 +61,8 @@ PIPELINE_PRESETS = {
 #: What a task's training adds to its preset's (`lerobot-train` arguments, before `--train-arg`, which
 #: overrides them): the recipe of the README's best run of that task and preset.
 TASK_TRAIN_ARGS: dict[tuple[str, str], tuple[str, ...]] = {
-    # run state_v34's (10/20; 13/20 with the IK's cabinet limits, state_v39); what each changed: the
-    # README's results table (runs state_v12 to state_v39)
+    # run state_v34's (10/20; 13/20 with the IK's cabinet limits, state_v39; 12/20 with the pouch set
+    # down, state_v40); what each changed: the README's results table (runs state_v12 to state_v40)
     ("StoreCatFood", "state"): ("--policy.object_offsets=[cat_food]", "--policy.base_loss_weight=10",
                                 "--policy.input_range_floor=0.2", "--policy.input_noise=0.03"),
 }
