@@ -174,7 +174,7 @@ class StoreCatFoodExpert(Expert):
     HOLD_TOLERANCE = 0.08
     #: The insertion (`insert`, m): the pouch's bottom above the cabinet floor as it slides in and where
     #: the slope down ends; how far its centre is inside the front face where it starts down and where
-    #: it is set down; how long it rests on the floor in the closed jaws before they open (s).
+    #: it is set down; how long the closed jaws hold it still, set down, before they open (s).
     SLIDE_CLEARANCE, SLOPE_CLEARANCE = 0.07, 0.02
     OVER_LIP, DEPTH = 0.02, 0.10
     SET_DOWN_SECONDS = 0.4
@@ -272,7 +272,7 @@ class StoreCatFoodExpert(Expert):
     def insert(self, s: Skills) -> Iterator[np.ndarray]:
         """Lower the pouch to SLIDE_CLEARANCE above the cabinet floor outside, slide it in level until its
         centre is OVER_LIP inside the front face, then on down a slope to SLOPE_CLEARANCE, its centre
-        DEPTH inside, set it down on the floor, let go and draw the hands back out.
+        DEPTH inside, set it down, let go and draw the hands back out.
 
         The hands rise toward the wrists (the forearms slope up at about 0.65 m per m), so the deeper the
         hands, the less room under the cabinet top: slid in level at 3.5 cm, the forearms met the top at
@@ -287,9 +287,9 @@ class StoreCatFoodExpert(Expert):
 
         The pouch is then set down to where the IK's held-object limit keeps it
         (`WholeBodyIKConfig.held_min_distance`: 5 mm, 4.4 mm under the servos' sag) and held still
-        SET_DOWN_SECONDS before the jaws open. Let go 1.4 cm up, as the expert once did, it fell at 0.50 m/s, the very
-        limit of a gentle placement, and `state` policies that opened the jaws 1-3 cm higher than
-        that, still moving down, dropped it (`dropped_or_tossed`) or let one side go first with it in
+        SET_DOWN_SECONDS before the jaws open. Let go 1.4 cm up, as the expert once did, it fell at
+        0.50 m/s, the very limit of a gentle placement, and a `state` policy that opened the jaws 1-4
+        cm up, still moving down, dropped it (`dropped_or_tossed`) or let one side go first with it in
         the air (`carried_with_one_arm`; run `state_v39`)."""
         start = s.ctx.in_base(s.ctx.position(CABINET))
         cabinet_floor = -s.env.model.body("base").pos[2] + CABINET_FLOOR
