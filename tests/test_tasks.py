@@ -390,15 +390,15 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     expert = StoreCatFoodExpert()
     expert.reset(env, seed=0)
     over_edge, hand_room, info = [], [], {"subtasks": {"store": "pending"}}
-    held_gap, speed_after = None, [0.0]  # the pouch over the cabinet floor as last held; its speed since
+    held_gap, speed_after = None, 0.0  # the pouch over the cabinet floor as last held; its top speed since
     while info["subtasks"]["store"] == "pending":
         obs, _, terminated, _, info = env.step(expert.act(obs))
         assert not terminated
         if ctx.robot_touching(BAG):
             held_gap = min(mujoco.mj_geomDistance(m, d, g, floor, 0.2, fromto) for g in bag_geoms)
-            speed_after = [0.0]
+            speed_after = 0.0
         else:
-            speed_after.append(np.linalg.norm(ctx.samples(BAG, "vel"), axis=1).max())
+            speed_after = max(speed_after, np.linalg.norm(ctx.samples(BAG, "vel"), axis=1).max())
         centre = ctx.position(BAG)[0] - m.body_pos[cabinet][0]
         if abs(centre) < half_depth and ctx.position(BAG)[2] > 0.2:  # the pouch's bottom spans the edge
             over_edge.append(min(mujoco.mj_geomDistance(m, d, g, floor, 0.2, fromto) for g in bag_geoms))
@@ -407,7 +407,7 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     assert info["subtasks"]["store"] == "success"
     assert len(over_edge) > 10 and min(over_edge) >= 0.04
     assert min(hand_room) >= 0.02
-    assert held_gap < 0.006 and max(speed_after) < 0.35
+    assert held_gap < 0.006 and speed_after < 0.35
 
 
 def _insert_off(error_cm: tuple[float, float, float], **env_kwargs) -> dict:

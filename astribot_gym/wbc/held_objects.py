@@ -56,9 +56,10 @@ class HeldObjects:
         self._held_of = np.full(scene.ngeom, -1)
         body_of = scene.geom_bodyid
         for i, arm in enumerate(cv.ARMS):
+            link = scene.body(_link(arm)).id
             inside = np.zeros(scene.nbody, dtype=bool)
-            for b in range(scene.nbody):  # a parent's id is below its children's
-                inside[b] = b == scene.body(_link(arm)).id or (b > 0 and inside[scene.body_parentid[b]])
+            for b in range(link, scene.nbody):  # a parent's id is below its children's
+                inside[b] = b == link or inside[scene.body_parentid[b]]
             self._hand_of[inside[body_of]] = i
         for j, name in enumerate(self.bodies):
             self._held_of[body_of == scene.body(name).id] = j
