@@ -163,7 +163,10 @@ class StoreCatFoodExpert(Expert):
     #: offset: a policy then continues the hand's motion wherever it hovers instead of reaching for the seam.
     HOVER_JITTER = np.array([0.03, 0.03, 0.03])
     DRIVE_ACCEL = 0.4  # how fast the base's speed may rise while the pouch comes in (m/s^2)
-    CABINET_STANDOFF = 0.62  # where the base stops to put the pouch in: from the cabinet's front face (m)
+    #: Where the base stops to put the pouch in: from the cabinet's front face (m). One spot: drawn per
+    #: episode within 5 cm of it, the demonstrations did no better (runs `state_v36`, `state_v41`: 7/20,
+    #: 10/20).
+    CABINET_STANDOFF = 0.62
     #: Where the drive to the cabinet hands over to keeping station (m from the spot), and the insertion
     #: begins. The base's DART (0.04 m/s) pushed the base 1-4 cm about the spot, so a 1 cm band was met
     #: after a random wait (1.7-7.8 s) with the pouch held still at carry height, a start no state shows;
