@@ -248,24 +248,27 @@ def test_inside_region_distinguishes_inside_partly_inside_and_outside(cat_food):
     assert not inside(env.ctx)
 
 
-def test_cat_food_expert_stops_the_base_at_varied_spots_for_the_grasp():
-    """Demonstrations that always stop at one spot teach a policy to reach where the pouch usually is: the
-    expert's base stops within its documented jitter of 0.58 m behind the pouch, at spots that differ."""
+def test_cat_food_expert_stops_the_base_where_the_state_says_for_the_grasp():
+    """Demonstrations that always stop at one spot teach a policy to reach where the pouch usually is, and a
+    stop drawn at random is one no state shows: the expert's base moves only as far as it must to bring the
+    pouch into `GRASP_BAND` (a pouch inside it stays where it is), so its stops differ with the pouch."""
     from astribot_gym.tasks.store_cat_food import BAG, StoreCatFoodExpert
 
     env = gym.make("Astribot/StoreCatFood-v0", cameras=())
-    offsets = []
-    for seed in range(4):
+    seen, stops = [], []
+    for seed in range(6):
         env.reset(seed=seed)
+        seen.append(env.unwrapped.ctx.pose_in_base(BAG)[0][:2])
         expert = StoreCatFoodExpert()
         expert.reset(env, seed=seed)
         for action in expert.approach_bag(expert.skills):
             env.step(action)
-        offsets.append(env.unwrapped.ctx.pose_in_base(BAG)[0][:2])
+        stops.append(env.unwrapped.ctx.pose_in_base(BAG)[0][:2])
     env.close()
-    offsets = np.array(offsets) - [0.58, 0.0]
-    assert np.all(np.abs(offsets) <= StoreCatFoodExpert.STANDOFF_JITTER + 0.012)  # the approach stops within 1 cm
-    assert np.ptp(offsets[:, 0]) > 0.02 and np.ptp(offsets[:, 1]) > 0.015
+    goals = np.clip(seen, *StoreCatFoodExpert.GRASP_BAND)
+    assert np.all(np.abs(np.array(stops) - goals) <= 0.012)  # the approach stops within 1 cm
+    assert np.any(np.abs(np.array(seen) - goals).max(axis=1) > 0.02)  # some pouch needed the base to move
+    assert np.ptp(np.array(stops)[:, 0]) > 0.02 and np.ptp(np.array(stops)[:, 1]) > 0.015
 
 
 @pytest.mark.parametrize("error_cm", [(0.0, 0.0, -1.5), (0.0, 1.5, 0.0), (-1.5, 0.0, 0.0)])

@@ -131,9 +131,9 @@ class StoreCatFoodExpert(Expert):
     to the chest while driving to the cabinet (`carry_to_cabinet`),
     lower the pouch inside, let go, back out, and sweep the door shut with the left hand.
 
-    Diversity (times the noise level): where the base stops for the grasp, by up to 4 cm along and 3 cm across
-    (`approach_bag`), where each hand hovers before it comes in to its seam, by up to 3 cm per axis
-    (`HOVER_JITTER`) and the pinch point along the seams, by up to 1 cm.
+    Diversity (times the noise level): where each hand hovers before it comes in to its seam, by up to 3 cm
+    per axis (`HOVER_JITTER`), and the pinch point along the seams, by up to 1 cm. Where the base stops for
+    the grasp follows from where the pouch lies (`approach_bag`).
 
     No DART by default (`astribot-collect --dart` perturbs the base wherever its command is a feedback law,
     `--dart-hands` both hands on their way to a goal). With one training recipe, 50 demonstrations with both
@@ -157,7 +157,8 @@ class StoreCatFoodExpert(Expert):
     #: off along any axis still stores the pouch (`benchmarks/grasp_tolerance.py`).
     PINCH_Z = SEAM_Z + 0.015
     GRIP_SECONDS = 0.4  # the jaws' closing time before the pinch is checked and the pouch lifted
-    STANDOFF_JITTER = np.array([0.04, 0.03])  # where the base stops for the grasp: +- x, y (m)
+    #: Where the pouch may lie for the grasp (`approach_bag`): its centre's x and y bounds in the base frame (m).
+    GRASP_BAND = np.array([[0.54, -0.03], [0.62, 0.03]])
     #: Each hand's hover point, 12 cm back along the approach and 10 cm above its seam: +- x, y, z (m, base
     #: frame). Demonstrations whose hands always hover at one offset from the seams come in by that constant
     #: offset: a policy then continues the hand's motion wherever it hovers instead of reaching for the seam.
@@ -223,13 +224,17 @@ class StoreCatFoodExpert(Expert):
         yield from self.close_door(s)
 
     def approach_bag(self, s: Skills) -> Iterator[np.ndarray]:
-        """Base to where the pouch is 0.58 m ahead, centred (the grasp then stays within comfortable reach),
-        give or take STANDOFF_JITTER: demonstrations that always stop at the same spot teach a policy to reach
-        where the pouch usually is, not where it is. A `state` policy trained on such demos (run `state_v9`)
-        whose base stopped 4.4 cm short of that spot reached 6 cm past the seams, came down on them with
-        400 N and pressed the bent-over robot off its wheels."""
-        standoff = np.array([0.58, 0.0]) + s.jitter(self.STANDOFF_JITTER)
-        yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - standoff, max_speed=0.3, steps=100,
+        """Base only as far as it must to bring the pouch into GRASP_BAND (the nearest point of the band to
+        where the pouch is seen; a pouch inside it is grasped where it stands), so the stop is a function of
+        the state and differs with it. Demonstrations that always stop at the same spot teach a policy to
+        reach where the pouch usually is, not where it is: a `state` policy trained on such demos (run
+        `state_v9`) whose base stopped 4.4 cm short of that spot reached 6 cm past the seams, came down on
+        them with 400 N and pressed the bent-over robot off its wheels. Stopping instead at a spot drawn per
+        episode (0.58 m +- 4 cm ahead, +- 3 cm across), which no state shows, the expert backed up from near
+        pouches by 0-13 cm at random and the policies by 1-2 cm, pinched them ahead of their centre and
+        failed 13 of 15 trials (runs `state_v40` to `state_v42`)."""
+        goal = np.clip(s.ctx.pose_in_base(BAG)[0][:2], *self.GRASP_BAND)
+        yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - goal, max_speed=0.3, steps=100,
                               settle=0.3)
 
     def carry_to_cabinet(self, s: Skills) -> Iterator[np.ndarray]:
