@@ -375,9 +375,7 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     (run `state_v23`). The expert crosses that edge with the pouch's bottom at least 4 cm above it and
     lowers it only over the floor, and its hands stay clear of the cabinet top until the pouch is over the
     floor. It sets the pouch down before the jaws open: let go 1.4 cm up, it fell at 0.50 m/s, the limit
-    of a gentle placement, and policies opening a little higher dropped it (run `state_v39`). It carries
-    the pouch in on the cabinet's centre line, however far across it was grasped (seed 0: 3 cm): carried
-    in 3.6 cm off, a policy's gripper stopped at the IK's margin from a side wall (run `state_v43`)."""
+    of a gentle placement, and policies opening a little higher dropped it (run `state_v39`)."""
     import mujoco
 
     from astribot_gym import conventions as cv
@@ -394,7 +392,7 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
     obs, _ = env.reset(seed=0)
     expert = StoreCatFoodExpert()
     expert.reset(env, seed=0)
-    over_edge, hand_room, across, info = [], [], [], {"subtasks": {"store": "pending"}}
+    over_edge, hand_room, info = [], [], {"subtasks": {"store": "pending"}}
     held_gap, speed_after = None, 0.0  # the pouch over the cabinet floor as last held; its top speed since
     while info["subtasks"]["store"] == "pending":
         obs, _, terminated, _, info = env.step(expert.act(obs))
@@ -408,12 +406,10 @@ def test_cat_food_expert_carries_the_pouch_over_the_cabinet_front_with_room_to_s
         if abs(centre) < half_depth and ctx.position(BAG)[2] > 0.2:  # the pouch's bottom spans the edge
             over_edge.append(min(mujoco.mj_geomDistance(m, d, g, floor, 0.2, fromto) for g in bag_geoms))
             hand_room.append(min(mujoco.mj_geomDistance(m, d, g, top, 0.2, fromto) for g in hands))
-            across.append(abs(ctx.position(BAG)[1] - m.body_pos[cabinet][1]))
     env.close()
     assert info["subtasks"]["store"] == "success"
     assert len(over_edge) > 10 and min(over_edge) >= 0.04
     assert min(hand_room) >= 0.02
-    assert max(across) < 0.01
     assert held_gap < 0.006 and speed_after < 0.35
 
 

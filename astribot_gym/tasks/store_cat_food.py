@@ -291,10 +291,9 @@ class StoreCatFoodExpert(Expert):
 
         The base keeps station meanwhile, correcting up to HOLD_TOLERANCE and the recorder's perturbation:
         the hands' goals are fixed to the cabinet, not to where the base stood as the insertion began (with
-        those, a base handing over 3 cm off let go of two pouches in 100 badly). The pouch goes in on the
-        cabinet's centre line, 11 cm clear of each wall: carried in wherever across it was grasped (up to
-        3.8 cm off), a `state` policy's left gripper stopped at the IK's margin from the cabinet's left
-        wall, the pouch 5.6 cm in (run `state_v43`).
+        those, a base handing over 3 cm off let go of two pouches in 100 badly). Across, the pouch keeps
+        where it was grasped (within 3.8 cm of the centre line): put onto the centre line, the
+        demonstrations did no better (run `state_v44`: 11/20, 3 carried with one arm).
 
         The pouch is then set down to where the IK's held-object limit keeps it
         (`WholeBodyIKConfig.held_min_distance`: 5 mm, 4.4 mm under the servos' sag) and held still
@@ -309,13 +308,12 @@ class StoreCatFoodExpert(Expert):
 
         def shifted(depth: float, clearance: float) -> Callable[[], dict[str, np.ndarray]]:
             """Every hand moved with the pouch to its centre `depth` inside, its bottom `clearance` up, and
-            across onto the cabinet's centre line, wherever the base keeps station: the goals are fixed to
-            the cabinet."""
+            across with the cabinet as the base keeps station: the goals are fixed to the cabinet."""
             bottom = bag_p[2] - BAG_HALF_HEIGHT
 
             def goals() -> dict[str, np.ndarray]:
                 cabinet = s.ctx.in_base(s.ctx.position(CABINET))
-                shift = np.array([cabinet[0] + depth - bag_p[0], cabinet[1] - bag_p[1],
+                shift = np.array([cabinet[0] + depth - bag_p[0], cabinet[1] - start[1],
                                   cabinet_floor + clearance - bottom]) + self.insert_error
                 return {a: t + np.r_[shift, np.zeros(6)] for a, t in targets.items()}
 
