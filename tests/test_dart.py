@@ -101,11 +101,16 @@ def test_labels_are_the_experts_correction_from_where_the_perturbation_put_it(ca
     perturbed = np.abs(executed - label).max(axis=1) > 1e-6
     assert 0.1 < perturbed.mean() < 0.8 and not perturbed[~storing].any()  # the door is swept steadily
     # at the cabinet the base keeps station while the pouch goes in: pushed off its spot by several
-    # centimetres, the label is the expert's law from there, 1.5 /s times the offset
+    # centimetres, the label is the expert's law from there, 1.5 /s times the offset, its change per step
+    # limited by DRIVE_ACCEL (the drive's last metres decelerate under that limit)
     spot = StoreCatFoodExpert.CABINET_STANDOFF
-    station = storing & perturbed & (np.abs(distance - spot) < 0.05)
-    assert station.sum() > 60 and np.ptp(distance[station]) > 0.03
-    np.testing.assert_allclose(label[station, 0], 1.5 * (distance[station] - spot), atol=1e-4)
+    station = np.flatnonzero(storing & perturbed & (np.abs(distance - spot) < 0.05))
+    assert len(station) > 60 and np.ptp(distance[station]) > 0.03
+    law = 1.5 * (distance[station] - spot)
+    change = StoreCatFoodExpert.DRIVE_ACCEL * cv.CONTROL_DT
+    before = label[station - 1, 0]
+    np.testing.assert_allclose(label[station, 0], np.clip(law, before - change, before + change), atol=1e-4)
+    assert np.mean(np.abs(label[station, 0] - law) < 1e-4) > 0.9  # mostly the gain itself, not the limit
     for representation in ("action.ee_delta_base", "action.ee_abs", "action.joint"):  # every column: labels
         np.testing.assert_array_equal(np.stack([f[representation][:3] for f in record.frames]), label)
 
