@@ -157,7 +157,7 @@ class StoreCatFoodExpert(Expert):
     #: off along any axis still stores the pouch (`benchmarks/grasp_tolerance.py`).
     PINCH_Z = SEAM_Z + 0.015
     GRIP_SECONDS = 0.4  # the jaws' closing time before the pinch is checked and the pouch lifted
-    #: Where the pouch may lie for the grasp (`approach_bag`): its centre's x and y bounds in the base frame (m).
+    #: Where the pouch may lie for the grasp (`approach_bag`): its centre's x, y bounds in the base frame (m).
     GRASP_BAND = np.array([[0.54, -0.03], [0.62, 0.03]])
     #: Each hand's hover point, 12 cm back along the approach and 10 cm above its seam: +- x, y, z (m, base
     #: frame). Demonstrations whose hands always hover at one offset from the seams come in by that constant
@@ -231,8 +231,8 @@ class StoreCatFoodExpert(Expert):
         `state_v9`) whose base stopped 4.4 cm short of that spot reached 6 cm past the seams, came down on
         them with 400 N and pressed the bent-over robot off its wheels. Stopping instead at a spot drawn per
         episode (0.58 m +- 4 cm ahead, +- 3 cm across), which no state shows, the expert backed up from near
-        pouches by 0-13 cm at random and the policies by 1-2 cm, pinched them ahead of their centre and
-        failed 13 of 15 trials (runs `state_v40` to `state_v42`)."""
+        pouches by 0-13 cm at random, and the policies failed 13 of 15 trials on them (runs `state_v40` to
+        `state_v42`; on seed 1000017 the expert backed up 5.8 cm, the policy 1.4 cm and pinched ahead)."""
         goal = np.clip(s.ctx.pose_in_base(BAG)[0][:2], *self.GRASP_BAND)
         yield from s.approach(lambda: s.ctx.pose_in_base(BAG)[0][:2] - goal, max_speed=0.3, steps=100,
                               settle=0.3)
