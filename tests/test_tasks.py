@@ -265,10 +265,11 @@ def test_cat_food_expert_stops_the_base_where_the_state_says_for_the_grasp():
             env.step(action)
         stops.append(env.unwrapped.ctx.pose_in_base(BAG)[0][:2])
     env.close()
+    seen, stops = np.array(seen), np.array(stops)
     goals = np.clip(seen, *StoreCatFoodExpert.GRASP_BAND)
-    assert np.all(np.abs(np.array(stops) - goals) <= 0.012)  # the approach stops within 1 cm
-    assert np.any(np.abs(np.array(seen) - goals).max(axis=1) > 0.02)  # some pouch needed the base to move
-    assert np.ptp(np.array(stops)[:, 0]) > 0.02 and np.ptp(np.array(stops)[:, 1]) > 0.015
+    assert np.all(np.abs(stops - goals) <= 0.012)  # the approach stops within 1 cm
+    assert np.any(np.abs(seen - goals).max(axis=1) > 0.02)  # some pouch needed the base to move
+    assert np.ptp(stops[:, 0]) > 0.02 and np.ptp(stops[:, 1]) > 0.015
 
 
 @pytest.mark.parametrize("error_cm", [(0.0, 0.0, -1.5), (0.0, 1.5, 0.0), (-1.5, 0.0, 0.0)])
