@@ -57,8 +57,8 @@ def test_the_state_preset_does_not_see_the_base_velocity(tiny_dataset):
 
     torch.testing.assert_close(chunk(), chunk(base_vx=5.0, base_vy=-5.0, base_wz=5.0), rtol=0, atol=0)
     assert not torch.allclose(chunk(), chunk(torso_1=5.0))
-    # the other presets see the whole state, as the paper's policy does ("including base motion")
-    assert DuoCoreConfig(preset="cpu", device="cpu").state_indices is None
+    # the paper preset sees the whole state, as the paper's policy does ("including base motion")
+    assert DuoCoreConfig(preset="paper", device="cpu").state_indices is None
     with pytest.raises(ValueError, match="not Astribot state entries"):
         make_policy(DuoCoreConfig(preset="state", state_exclude=["base_speed"], device="cpu"), ds_meta=meta)
     other_robot = DuoCoreConfig(preset="state", device="cpu", use_environment_state=False,

@@ -28,10 +28,12 @@ from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep  # noqa: E
 
 BIN = Path(sys.executable).parent
 TORSO = cv.EE_ACTION_SLICES["torso"]
-#: A small model on 32x32 views: the same architecture, fast enough for CPU tests.
+#: A small model on 32x32 views: the same architecture, fast enough for CPU tests; it learns the `action`
+#: column (ego deltas), which LeRobot's loader chunks into the tests' batches.
 SMALL = dict(
     preset="cpu",
     device="cpu",
+    action_representation="ee_delta_ego",
     image_size=32,
     dim_model=128,
     n_heads=4,
@@ -71,6 +73,33 @@ def first_batch(dataset, batch_size: int = 4) -> dict:
         dataset, batch_size=batch_size, shuffle=True, generator=torch.Generator().manual_seed(0)
     )
     return next(iter(loader))
+
+
+def test_the_backbone_is_resnet18_at_width_64_and_a_narrower_copy_below():
+    """`backbone_width` 64 is torchvision's ResNet-18 (without pooling and classifier) layer for layer:
+    the same weight names and shapes, the same output for the same weights; 32 halves every stage's
+    channels (a quarter of the weights) and keeps the stride, so the token grid stays."""
+    import torchvision
+
+    from lerobot_policy_duocore.image_tokenizer import ImageTokenizer, resnet_small
+
+    net = torchvision.models.resnet18(weights=None)
+    reference = torch.nn.Sequential(*list(net.children())[:-2]).eval()
+    ours = resnet_small(use_group_norm=False, width=64).eval()
+    assert {k: v.shape for k, v in ours.state_dict().items()} == \
+        {k: v.shape for k, v in reference.state_dict().items()}
+    reference.load_state_dict(ours.state_dict())
+    images = torch.randn(2, 3, 64, 64)
+    with torch.no_grad():
+        torch.testing.assert_close(ours(images), reference(images))
+        narrow = resnet_small(use_group_norm=True, width=32).eval()
+        assert narrow(images).shape == (2, 256, 2, 2)
+        tokens = ImageTokenizer(128, 64, use_group_norm=False, width=32)(torch.randn(2, 3, 96, 96))
+    weights = [sum(p.numel() for p in m.parameters()) for m in (ours, narrow)]
+    assert 0.24 < weights[1] / weights[0] < 0.26
+    assert tokens.shape == (2, 4, 128)  # resized to 64x64 first: 2x2 cells
+    with pytest.raises(ValueError, match="backbone_width"):
+        DuoCoreConfig(device="cpu", use_group_norm=True, backbone_width=40)
 
 
 def test_three_224_views_give_148_condition_tokens():

@@ -7,7 +7,10 @@ Task Description:
 Randomizations (uniform; `RANGES`):
     - toy position x in [0.50, 0.65] m, y in [-0.25, -0.05] m (world; the base starts at the origin),
       yaw in [-45, 45] deg;
-    - robot base x, y in [-0.03, 0.03] m, yaw in [-0.1, 0.1] rad; posture: the `ready` keyframe.
+    - robot base x, y in [-0.03, 0.03] m, yaw in [-0.1, 0.1] rad; posture: the `ready` keyframe with
+      the head turned down to the floor ahead (`HEAD_AT_RESET`), so that the head camera sees the toy
+      from the first frame (with the keyframe's head, pitched 0.6 rad, the view starts about 0.9 m
+      ahead, beyond the toy).
 
 Environment state (`environment_state=True`; 9 values): the toy's pose in the base frame.
 
@@ -43,6 +46,10 @@ THROW_DISTANCE = 2.0
 _landing = P.Landing(TOY)
 
 
+#: The head's yaw and pitch at reset (rad; pitch at its limit): the toy lies 0.45-0.7 m ahead, 1.6 m below
+#: the head camera, in the lower part of its view between the two grippers.
+HEAD_AT_RESET = (-0.1, 1.0)
+
 #: The initial-state distribution: uniform ranges (m, rad), world frame, drawn in this order.
 RANGES = {
     "base_x": (-0.03, 0.03), "base_y": (-0.03, 0.03), "base_yaw": (-0.1, 0.1),
@@ -54,6 +61,7 @@ def initialize(ctx: TaskContext, rng: np.random.Generator) -> None:
     d, m = ctx.data, ctx.model
     draw = {name: rng.uniform(*bounds) for name, bounds in RANGES.items()}
     d.qpos[ctx.robot.qpos_adr[:3]] = [draw["base_x"], draw["base_y"], draw["base_yaw"]]
+    d.qpos[ctx.robot.qpos_adr[cv.DOF_SLICES["head"]]] = HEAD_AT_RESET
     adr = m.jnt_qposadr[m.joint(TOY).id]
     yaw = draw["toy_yaw"]
     d.qpos[adr : adr + 7] = [draw["toy_x"], draw["toy_y"], 0.02, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]

@@ -16,18 +16,20 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 
 #: Inputs, model sizes, training targets and schedule per preset. "paper": the paper's widths at 224x224 (49
 #: tokens per camera, 148 in all with three cameras and the state token); the paper gives no depths: ours are
-#: 4 encoder layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 112x112
-#: images (16 tokens per camera), a narrower, shallower transformer, for training and tests on a CPU. Both see
+#: 4 encoder layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 64x64
+#: images (4 tokens per camera) through the ResNet-18 layout at half its width (32-256 channels: a quarter of
+#: its FLOPs; measured here, batch 16, 3 cameras: 68 training samples/s against 21 at full width and 64 px,
+#: 12 at 112 px), a narrower, shallower transformer, for training and tests on a CPU. Both see
 #: the cameras and the robot state, as the paper's policy does. "state": no cameras; the robot state and the
 #: task's privileged object state (`observation.environment_state`), two tokens, for fast CPU training of a
 #: state-based policy. The CPU presets predict the clean chunk ("sample"), which fits in far fewer steps:
 #: measured on 74 ThrowToy demos, state preset, 1500 steps, the chunk error (normalized units) was 0.03-0.05
 #: per arm against 0.34-0.51 with epsilon prediction; "paper" keeps Diffusion Policy's epsilon prediction for
-#: long GPU runs. "paper" and "cpu" learn the paper's ego deltas (the `action` column, so they train on any
-#: LeRobot dataset); "state", which needs our recorded object state anyway, learns absolute end-effector
-#: targets (`ee_abs`): measured on ThrowToy (74 demos, 1500 steps, a demo's own seed), the ego deltas' small
-#: errors, which the controller integrates into the hand target, brought the hand down 13-17 cm beside the
-#: toy, absolute targets 1-3 cm. "state" does not see the measured base velocity (`state_exclude`): with it,
+#: long GPU runs. "paper" learns the paper's ego deltas (the `action` column, so it trains on any LeRobot
+#: dataset); the CPU presets learn absolute end-effector targets (`ee_abs`): measured on ThrowToy (74 demos,
+#: 1500 steps, a demo's own seed, state preset), the ego deltas' small errors, which the controller
+#: integrates into the hand target, brought the hand down 13-17 cm beside the toy, absolute targets 1-3 cm.
+#: The CPU presets do not see the measured base velocity (`state_exclude`): with it,
 #: the policy copied it into its base command (the demos' command is the velocity a step later), so a base
 #: at rest stayed at rest: measured on StoreCatFood (run `state_v6`, demo 0's frame 23 cm before the drive's
 #: goal), the predicted base speed was 0.36 m/s with the recorded 0.38 m/s in the state and 0.02 m/s with 0,
@@ -44,6 +46,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "state_exclude": [],
         "relative_ee": False,
         "image_size": None,
+        "backbone_width": 64,
         "dim_model": 384,
         "n_heads": 6,
         "dim_feedforward": 1536,
@@ -54,20 +57,21 @@ PRESETS: dict[str, dict[str, object]] = {
         "scheduler_warmup_steps": 500,
     },
     "cpu": {
-        "action_representation": "ee_delta_ego",
+        "action_representation": "ee_abs",
         "cameras": None,
         "use_environment_state": False,
-        "state_exclude": [],
+        "state_exclude": list(BASE_VELOCITY_NAMES),
         "relative_ee": False,
-        "image_size": 112,
+        "image_size": 64,
+        "backbone_width": 32,
         "dim_model": 128,
         "n_heads": 4,
         "dim_feedforward": 512,
         "n_encoder_layers": 2,
-        "n_decoder_layers": 2,
+        "n_decoder_layers": 3,
         "prediction_type": "sample",
-        "optimizer_lr": 1e-4,
-        "scheduler_warmup_steps": 500,
+        "optimizer_lr": 3e-4,
+        "scheduler_warmup_steps": 300,
     },
     "state": {
         "action_representation": "ee_abs",
@@ -76,6 +80,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "state_exclude": list(BASE_VELOCITY_NAMES),
         "relative_ee": False,
         "image_size": None,
+        "backbone_width": 64,
         "dim_model": 128,
         "n_heads": 4,
         "dim_feedforward": 512,
@@ -89,7 +94,6 @@ PRESETS: dict[str, dict[str, object]] = {
 
 #: ResNet-small (four stages of two residual blocks) downsamples by 32: 224 -> 7x7 tokens.
 BACKBONE_STRIDE = 32
-BACKBONE_CHANNELS = 512
 INFERENCE_SCHEDULERS = ("DDIM", "DDPM")
 PREDICTION_TYPES = ("epsilon", "sample")
 
@@ -161,6 +165,8 @@ class DuoCoreConfig(PreTrainedConfig):
         chunk_size: actions predicted per inference (32 = 1.6 s at 20 Hz).
         n_action_steps: actions executed from each chunk before the next inference.
         image_size: square size images are resized to before the backbone (None: as recorded).
+        backbone_width: the channels of the backbone's first stage, doubled at each of the next three (64:
+            ResNet-18's 64-128-256-512); its cost grows with the square.
         use_group_norm: GroupNorm instead of BatchNorm in the backbone, for very small batches (measured
             here: BatchNorm with channels-last convolutions runs the backbone 2x faster on CPU).
         dim_model / n_heads / dim_feedforward / n_encoder_layers / n_decoder_layers / dropout:
@@ -213,6 +219,7 @@ class DuoCoreConfig(PreTrainedConfig):
     )
 
     image_size: int | None = None
+    backbone_width: int | None = None
     use_group_norm: bool = False
     dim_model: int | None = None
     n_heads: int | None = None
@@ -282,6 +289,9 @@ class DuoCoreConfig(PreTrainedConfig):
             )
         if self.dim_model % self.n_heads:
             raise ValueError(f"dim_model ({self.dim_model}) must be divisible by n_heads ({self.n_heads})")
+        if self.backbone_width < 1 or self.use_group_norm and self.backbone_width % 16:
+            raise ValueError(f"backbone_width must be a positive number of channels (a multiple of 16 with "
+                             f"use_group_norm: 16 per group), got {self.backbone_width}")
         if self.image_size is not None and self.image_size < BACKBONE_STRIDE:
             raise ValueError(f"image_size must be at least {BACKBONE_STRIDE} (the backbone's stride)")
         if self.inference_scheduler not in INFERENCE_SCHEDULERS:

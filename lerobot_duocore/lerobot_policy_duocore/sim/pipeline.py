@@ -51,10 +51,10 @@ class PipelinePreset:
     state_only: bool = False
 
 
-#: `state`: 6000 steps take about 25 minutes here (README).
+#: `state`: 6000 steps take about 25 minutes here; `cpu`: 8000 steps about 1 h 52 min (README).
 PIPELINE_PRESETS = {
     "state": PipelinePreset(resolution=64, steps=6000, batch_size=64, device="cpu", state_only=True),
-    "cpu": PipelinePreset(resolution=112, steps=20000, batch_size=16, device="cpu"),
+    "cpu": PipelinePreset(resolution=64, steps=8000, batch_size=32, device="cpu"),
     "paper": PipelinePreset(resolution=224, steps=100000, batch_size=64, device="cuda"),
 }
 
