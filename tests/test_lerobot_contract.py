@@ -95,9 +95,11 @@ def test_save_and_load_give_identical_parameters_and_outputs(tmp_path):
 @pytest.mark.parametrize("use_rtg", [True, False])
 def test_forward_and_select_action_on_dummy_features(use_rtg):
     """As LeRobot's `test_policy`: a training loss, then actions for a (B, A) step, and neither call
-    changes its batch."""
+    changes its batch. The `cpu` preset's Astribot defaults (`ee_abs` targets, the base velocity left out
+    of the state) give way to the dataset's `action` column and whole state on this other robot."""
     torch.manual_seed(0)
-    policy = DuoCorePolicy(dummy_config(preset="cpu", use_rtg=use_rtg), dataset_stats=STATS)
+    config = dummy_config(preset="cpu", action_representation="ee_delta_ego", state_exclude=[], use_rtg=use_rtg)
+    policy = DuoCorePolicy(config, dataset_stats=STATS)
     batch = dummy_batch()
     before = deepcopy(batch)
     loss, info = policy.forward(batch)
