@@ -476,8 +476,9 @@ def _hold_toy_in_right_gripper(env) -> None:
 
 def test_the_head_camera_sees_the_toy_from_the_first_frame():
     """An image policy must find the toy at reset: the head looks down at the floor ahead
-    (`HEAD_AT_RESET`), and the toy covers pixels of the head camera's 64x64 view at every corner of the
-    toy's and the base's ranges; with the `ready` keyframe's head (pitched 0.6 rad) it covers none."""
+    (`HEAD_AT_RESET`), and the toy changes pixels of the head camera's 64x64 observation (against the
+    same scene with the toy moved away behind the robot) at every corner of the toy's and the base's
+    ranges; with the `ready` keyframe's head (pitched 0.6 rad) it changes none."""
     import itertools
 
     import mujoco
@@ -485,31 +486,26 @@ def test_the_head_camera_sees_the_toy_from_the_first_frame():
     from astribot_gym import conventions as cv
     from astribot_gym.tasks.throw_toy import HEAD_AT_RESET, RANGES
 
-    env = gym.make("Astribot/ThrowToy-v0", cameras=()).unwrapped
+    env = gym.make("Astribot/ThrowToy-v0", cameras=("head",), image_size=64).unwrapped
     m, d = env.model, env.data
-    toy_geoms = np.flatnonzero(m.geom_bodyid == m.body("toy").id)
-    renderer = mujoco.Renderer(m, 64, 64)
-    renderer.enable_segmentation_rendering()
+    head = env.robot.qpos_adr[cv.DOF_SLICES["head"]]
 
-    def toy_pixels() -> int:
-        mujoco.mj_forward(m, d)
-        renderer.update_scene(d, camera="head")
-        ids, types = np.moveaxis(renderer.render(), -1, 0)
-        return int(np.isin(ids[types == mujoco.mjtObj.mjOBJ_GEOM], toy_geoms).sum())
+    def toy_pixels(toy) -> int:
+        images = []
+        for position in (toy, [-30.0, 0.0, 0.02]):
+            _set_free(env, "toy", position)
+            mujoco.mj_forward(m, d)
+            images.append(env.observe()["pixels"]["head"].astype(int))
+        return int((np.abs(images[0] - images[1]).max(axis=-1) > 30).sum())
 
-    try:
+    with closing(env):
         for toy_x, toy_y, base_yaw in itertools.product(RANGES["toy_x"], RANGES["toy_y"], RANGES["base_yaw"]):
             env.reset(seed=0)
-            np.testing.assert_allclose(d.qpos[env.robot.qpos_adr[cv.DOF_SLICES["head"]]], HEAD_AT_RESET)
-            _set_free(env, "toy", [toy_x, toy_y, 0.02])
+            np.testing.assert_allclose(d.qpos[head], HEAD_AT_RESET)
             d.qpos[env.robot.qpos_adr[2]] = base_yaw
-            assert toy_pixels() >= 2, (toy_x, toy_y, base_yaw)
-            d.qpos[env.robot.qpos_adr[cv.DOF_SLICES["head"]]] = m.key("ready").qpos[
-                env.robot.qpos_adr[cv.DOF_SLICES["head"]]]
-            assert toy_pixels() == 0
-    finally:
-        renderer.close()
-        env.close()
+            assert toy_pixels([toy_x, toy_y, 0.02]) >= 2, (toy_x, toy_y, base_yaw)
+            d.qpos[head] = m.key("ready").qpos[head]
+            assert toy_pixels([toy_x, toy_y, 0.02]) == 0, (toy_x, toy_y, base_yaw)
 
 
 @pytest.mark.parametrize("distance, beyond", [(1.9, False), (2.1, True)])
