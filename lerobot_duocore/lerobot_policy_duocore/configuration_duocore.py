@@ -18,8 +18,8 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: tokens per camera, 148 in all with three cameras and the state token); the paper gives no depths: ours are
 #: 4 encoder layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 64x64
 #: images (4 tokens per camera) through the ResNet-18 layout at half its width (32-256 channels: a quarter of
-#: its FLOPs; measured here, batch 16, 3 cameras: 68 training samples/s against 21 at full width and 64 px,
-#: 12 at 112 px), a narrower, shallower transformer, for training and tests on a CPU. Both see
+#: its FLOPs; measured here, batch 16, 3 cameras: 68 training samples/s against 21 at full width and 64 px;
+#: 112 px at full width trained at 11-12 in lerobot-train), a narrower, shallower transformer. Both see
 #: the cameras and the robot state, as the paper's policy does. "state": no cameras; the robot state and the
 #: task's privileged object state (`observation.environment_state`), two tokens, for fast CPU training of a
 #: state-based policy. The CPU presets predict the clean chunk ("sample"), which fits in far fewer steps:
@@ -105,9 +105,9 @@ class DuoCoreConfig(PreTrainedConfig):
     actions by conditional denoising.
 
     Architecture (paper, "Model Architecture"): each camera image goes through a ResNet-small (the
-    ResNet-18 layout, no pretrained weights) to a (H/32)x(W/32)x512 map, a 1x1 conv to `dim_model` and
-    one token per cell, plus a learnable positional embedding table per camera (one vector per cell:
-    it marks both the cell and the camera); the state is one linear token plus a learnable modality
+    ResNet-18 layout, no pretrained weights) to a (H/32)x(W/32)x(8 `backbone_width`) map, a 1x1 conv
+    to `dim_model` and one token per cell, plus a learnable positional embedding table per camera (one
+    vector per cell: it marks both the cell and the camera); the state is one linear token plus a learnable modality
     embedding; the task's object state (`observation.environment_state`), when used, one more linear
     token with its own modality embedding. All tokens go through a transformer encoder. The denoiser embeds the noisy action
     chunk linearly, adds a fixed sinusoidal timestep embedding per chunk position and the embedded
