@@ -48,7 +48,8 @@ def policies() -> dict[str, torch.nn.Module]:
         "duocore (paper size)": DuoCorePolicy(DuoCoreConfig(**io(), num_inference_steps=STEPS)),
         # the preset's `ee_abs` targets are chunked from a dataset; the same network trains on the batch's
         "duocore (cpu preset)": DuoCorePolicy(
-            DuoCoreConfig(**io(), preset="cpu", action_representation="ee_delta_ego", num_inference_steps=STEPS)
+            DuoCoreConfig(**io(), preset="cpu", action_representation="ee_delta_ego",
+                          num_inference_steps=STEPS)
         ),
         "lerobot diffusion": DiffusionPolicy(
             DiffusionConfig(

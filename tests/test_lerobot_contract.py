@@ -98,7 +98,8 @@ def test_forward_and_select_action_on_dummy_features(use_rtg):
     changes its batch. The `cpu` preset's Astribot defaults (`ee_abs` targets, the base velocity left out
     of the state) give way to the dataset's `action` column and whole state on this other robot."""
     torch.manual_seed(0)
-    config = dummy_config(preset="cpu", action_representation="ee_delta_ego", state_exclude=[], use_rtg=use_rtg)
+    config = dummy_config(preset="cpu", action_representation="ee_delta_ego", state_exclude=[],
+                          use_rtg=use_rtg)
     policy = DuoCorePolicy(config, dataset_stats=STATS)
     batch = dummy_batch()
     before = deepcopy(batch)

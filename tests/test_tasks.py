@@ -499,7 +499,8 @@ def test_the_head_camera_sees_the_toy_from_the_first_frame():
         return int((np.abs(images[0] - images[1]).max(axis=-1) > 30).sum())
 
     with closing(env):
-        for toy_x, toy_y, base_yaw in itertools.product(RANGES["toy_x"], RANGES["toy_y"], RANGES["base_yaw"]):
+        corners = itertools.product(RANGES["toy_x"], RANGES["toy_y"], RANGES["base_yaw"])
+        for toy_x, toy_y, base_yaw in corners:
             env.reset(seed=0)
             np.testing.assert_allclose(d.qpos[head], HEAD_AT_RESET)
             d.qpos[env.robot.qpos_adr[2]] = base_yaw

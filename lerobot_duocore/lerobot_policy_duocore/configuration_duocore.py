@@ -107,8 +107,8 @@ class DuoCoreConfig(PreTrainedConfig):
     Architecture (paper, "Model Architecture"): each camera image goes through a ResNet-small (the
     ResNet-18 layout, no pretrained weights) to a (H/32)x(W/32)x(8 `backbone_width`) map, a 1x1 conv
     to `dim_model` and one token per cell, plus a learnable positional embedding table per camera (one
-    vector per cell: it marks both the cell and the camera); the state is one linear token plus a learnable modality
-    embedding; the task's object state (`observation.environment_state`), when used, one more linear
+    vector per cell: it marks both the cell and the camera); the state is one linear token plus a learnable
+    modality embedding; the task's object state (`observation.environment_state`), when used, one more linear
     token with its own modality embedding. All tokens go through a transformer encoder. The denoiser embeds the noisy action
     chunk linearly, adds a fixed sinusoidal timestep embedding per chunk position and the embedded
     diffusion step, and runs a transformer decoder that cross-attends to the encoded tokens; a

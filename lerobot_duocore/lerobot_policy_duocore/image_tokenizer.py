@@ -23,7 +23,9 @@ def resnet_small(use_group_norm: bool, width: int = 64) -> nn.Sequential:
                              BasicBlock(planes, planes, norm_layer=norm))
 
     net = nn.Sequential(
-        nn.Conv2d(3, width, kernel_size=7, stride=2, padding=3, bias=False), norm(width), nn.ReLU(inplace=True),
+        nn.Conv2d(3, width, kernel_size=7, stride=2, padding=3, bias=False),
+        norm(width),
+        nn.ReLU(inplace=True),
         nn.MaxPool2d(kernel_size=3, stride=2, padding=1),
         *(stage(width * 2 ** max(i - 1, 0), width * 2**i, 1 if i == 0 else 2) for i in range(4)),
     )

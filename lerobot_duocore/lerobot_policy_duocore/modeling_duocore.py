@@ -51,7 +51,9 @@ class ConditionEncoder(nn.Module):
         self.cameras = list(config.image_features)
         if self.cameras:
             image_shape = next(iter(config.image_features.values())).shape
-            self.tokenizer = ImageTokenizer(dim, config.image_size, config.use_group_norm, config.backbone_width)
+            self.tokenizer = ImageTokenizer(
+                dim, config.image_size, config.use_group_norm, config.backbone_width
+            )
             cells = config.tokens_per_camera(image_shape)
             self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
         # one token per vector input (batch key), each with its linear layer and modality embedding
