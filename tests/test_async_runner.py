@@ -181,6 +181,25 @@ def test_a_synchronous_executor_pauses_for_each_inference(env):
     assert result.paused_seconds == pytest.approx(0.3, abs=0.02)
 
 
+def test_the_runner_observes_at_the_policy_s_own_rate(env):
+    """A policy that executes n_action_steps of each chunk is observed every n_action_steps / 20 Hz
+    (RTG blends each new chunk in at its arrival); an explicit rate wins; one that declares none is
+    observed at the paper's 20 Hz."""
+    stream = RTGActionStream(RTGConfig(), "ee_delta_ego")
+    policy = ForwardPolicy()
+    policy.n_action_steps = 8  # observed at 0, 0.4, ..., 1.6 s
+    result = AsyncRunner(env, policy, stream, latency=0.05).run_episode(seed=0, max_seconds=2.0)
+    assert result.observations == 5
+    assert AsyncRunner(env, policy, stream, latency=0.05, inference_hz=5.0).run_episode(
+        seed=0, max_seconds=2.0).observations == 10
+    # A policy without n_action_steps: a new observation as soon as the last chunk is in (0.05 s each).
+    assert AsyncRunner(env, ForwardPolicy(), stream, latency=0.05).run_episode(
+        seed=0, max_seconds=1.0).observations == 20
+    policy.n_action_steps = 0
+    with pytest.raises(ValueError, match="n_action_steps"):
+        AsyncRunner(env, policy, stream)
+
+
 def test_runner_rejects_bad_settings(env):
     stream = RTGActionStream(RTGConfig(), "ee_delta_ego")
     with pytest.raises(ValueError, match="latency"):
@@ -199,14 +218,16 @@ def test_checkpoint_runs_through_the_cli_and_its_stream_feeds_rtg_compare(tiny_d
     for part in (policy, pre, post):
         part.save_pretrained(checkpoint)
     stream, out = tmp_path / "stream.npz", tmp_path / "run.json"
+    # re-planned at 20 Hz (`--inference-hz`; the preset's own rate is a chunk every 0.8 s)
     async_runner.main(["--policy", str(checkpoint), "--task", "ThrowToy", "--max-seconds", "1.0",
-                       "--latency", "0.1", "--record-chunks", str(stream), "--output", str(out)])
+                       "--latency", "0.1", "--inference-hz", "20", "--record-chunks", str(stream),
+                       "--output", str(out)])
     episode = json.loads(out.read_text())["episodes"][0]
     assert episode["chunks"] >= 8 and episode["latency_max"] == pytest.approx(0.1, abs=1e-9)
     recorded = RecordedChunkSource.load(stream)
     again = tmp_path / "again.npz"  # the same seed and latency: the same rollout, bit for bit
     async_runner.main(["--policy", str(checkpoint), "--task", "ThrowToy", "--max-seconds", "1.0",
-                       "--latency", "0.1", "--record-chunks", str(again)])
+                       "--latency", "0.1", "--inference-hz", "20", "--record-chunks", str(again)])
     with np.load(stream) as first, np.load(again) as second:
         assert all(np.array_equal(first[k], second[k]) for k in first.files)
     assert recorded.chunks.shape[1:] == (32, 29) and np.all(np.isfinite(recorded.chunks))
@@ -216,7 +237,7 @@ def test_checkpoint_runs_through_the_cli_and_its_stream_feeds_rtg_compare(tiny_d
     results = json.loads((tmp_path / "rtg_compare.json").read_text())["methods"]
     assert not results["RTG"]["exceeds_velocity_limit"]
     async_runner.main(["--policy", str(checkpoint), "--task", "ThrowToy", "--max-seconds", "0.5", "--latency", "0.1",
-                       "--executor", "ensemble", "--output", str(out)])
+                       "--inference-hz", "20", "--executor", "ensemble", "--output", str(out)])
     baseline = json.loads(out.read_text())
     assert baseline["executor"] == "ensemble" and baseline["episodes"][0]["chunks"] >= 3, baseline["episodes"][0]
 

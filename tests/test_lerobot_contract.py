@@ -65,7 +65,7 @@ def test_policy_and_config_are_found_by_name():
 def test_defaults_build_the_paper_model_on_other_features():
     config = dummy_config()
     assert config.preset == "paper" and config.use_rtg
-    assert (config.chunk_size, config.n_action_steps) == (32, 16)
+    assert (config.chunk_size, config.n_action_steps) == (32, 1)  # a new chunk every 50 ms, the paper's 20 Hz
     assert config.n_condition_tokens == 3 * 3 + 1  # 84x84 -> 3x3 cells, plus the state token
     policy = DuoCorePolicy(config)
     assert policy.config.action_feature.shape == (6,)

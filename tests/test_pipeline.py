@@ -76,6 +76,8 @@ def test_the_state_preset_sees_no_camera_and_two_tokens(tiny_dataset):
     # the recipe of the README's results: absolute EE targets, lr 5e-4 after 200 warm-up steps
     assert (config.action_representation, config.optimizer_lr, config.scheduler_warmup_steps) == ("ee_abs", 5e-4, 200)
     assert DuoCoreConfig(preset="state", device="cpu", optimizer_lr=1e-3).optimizer_lr == 1e-3  # explicit wins
+    # executed 16 steps (0.8 s) of each chunk before the next observation, as its measured rows ran
+    assert config.n_action_steps == DuoCoreConfig(preset="cpu").n_action_steps == 16
     assert set(config.input_features) == {OBS_STATE, OBS_ENV_STATE}
     assert not hasattr(policy.model.encoder, "tokenizer")
     with pytest.raises(ValueError, match="not in the dataset"):

@@ -21,6 +21,7 @@ CHECKPOINTS = Path(__file__).resolve().parents[1] / "benchmarks" / "checkpoints"
 def test_the_throw_toy_state_checkpoint_reaches_above_the_toy():
     policy = LeRobotChunkPolicy.from_pretrained(CHECKPOINTS / "ThrowToy-state")
     assert policy.representation == "ee_abs" and policy.cameras == () and policy.environment_state
+    assert policy.n_action_steps == 16  # the checkpoint's config: a new chunk every 0.8 s in astribot-bench
     env = gym.make("Astribot/ThrowToy-v0", cameras=(), action_mode="ee", action_representation="ee_abs",
                    environment_state=True)
     start, end = [], []

@@ -38,6 +38,11 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: recorded one by 1.1 cm (median; 2.3 cm at the 90th percentile) with absolute targets (run `state_v8`) and
 #: by 0.14 cm (0.42 cm) relative (`state_v9`), but no closed-loop success came of it yet (README). The
 #: state preset's learning rate and warm-up are those of its measured runs (README: 6000 steps, ~25 min).
+#: The CPU presets execute 16 steps (0.8 s, half a chunk) of each chunk before the next observation
+#: (`n_action_steps`; `astribot-bench` observes every n_action_steps / 20 Hz), "paper" re-plans at the
+#: paper's 20 Hz. Measured (2026-12-24, 20 evaluation trials each through RTG): StoreCatFood's `state_v43`
+#: 17/20 at 16 steps against 13/20 re-planned at 20 Hz; the shipped ThrowToy state checkpoint 17/20 at
+#: both; ThrowToy's `cpu_v2` 2/20 at 16, 1/20 at 32 (whole chunks) and 0/20 at 20 Hz.
 PRESETS: dict[str, dict[str, object]] = {
     "paper": {
         "action_representation": "ee_delta_ego",
@@ -55,6 +60,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "prediction_type": "epsilon",
         "optimizer_lr": 1e-4,
         "scheduler_warmup_steps": 500,
+        "n_action_steps": 1,
     },
     "cpu": {
         "action_representation": "ee_abs",
@@ -72,6 +78,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "prediction_type": "sample",
         "optimizer_lr": 3e-4,
         "scheduler_warmup_steps": 300,
+        "n_action_steps": 16,
     },
     "state": {
         "action_representation": "ee_abs",
@@ -89,6 +96,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "prediction_type": "sample",
         "optimizer_lr": 5e-4,
         "scheduler_warmup_steps": 200,
+        "n_action_steps": 16,
     },
 }
 
@@ -163,7 +171,8 @@ class DuoCoreConfig(PreTrainedConfig):
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
         chunk_size: actions predicted per inference (32 = 1.6 s at 20 Hz).
-        n_action_steps: actions executed from each chunk before the next inference.
+        n_action_steps: actions executed from each chunk before the next inference (the deployment
+            loop, `astribot-bench` and `astribot-async-run`, observes every n_action_steps / 20 Hz).
         image_size: square size images are resized to before the backbone (None: as recorded).
         backbone_width: the channels of the backbone's first stage, doubled at each of the next three (64:
             ResNet-18's 64-128-256-512); its cost grows with the square.
@@ -207,7 +216,7 @@ class DuoCoreConfig(PreTrainedConfig):
 
     n_obs_steps: int = 1
     chunk_size: int = 32
-    n_action_steps: int = 16
+    n_action_steps: int | None = None
 
     normalization_mapping: dict[str, NormalizationMode] = field(
         default_factory=lambda: {

@@ -23,7 +23,9 @@ from lerobot_policy_duocore.rtg.processor_rtg import RTGProcessorStep
 
 class ChunkPolicy(Protocol):
     """observation (the env's dict: `pixels`, `agent_pos`) -> (T, A) actions of `representation`;
-    `reset(seed)` starts an episode (a seed makes the policy's sampling repeat)."""
+    `reset(seed)` starts an episode (a seed makes the policy's sampling repeat). A policy may also
+    declare `n_action_steps`, the control steps it executes of each chunk before its next observation
+    (LeRobot's meaning; the runner then observes it every n_action_steps / 20 Hz)."""
 
     representation: str
 
@@ -39,7 +41,8 @@ class LeRobotChunkPolicy:
     (unnormalize); the caller executes the chunk (through `rtg_stream()`). Cameras and image size
     come from the policy's input features (`cameras`, `image_size`; none: 0), as does whether it
     observes the task's object state (`environment_state`), the action representation from
-    its config (`action_representation`, else the dataset default "ee_delta_ego").
+    its config (`action_representation`, else the dataset default "ee_delta_ego") and the steps it
+    executes of each chunk (`n_action_steps`, LeRobot's field; else 1: a chunk per control step).
     """
 
     def __init__(self, policy: Any, preprocessor: PolicyProcessorPipeline, postprocessor: PolicyProcessorPipeline,
@@ -52,6 +55,7 @@ class LeRobotChunkPolicy:
                                                    to_output=postprocessor.to_output)
         self.rtg_step: RTGProcessorStep | None = steps[cut] if cut < len(steps) else None
         self.representation = getattr(policy.config, "action_representation", "ee_delta_ego")
+        self.n_action_steps = int(getattr(policy.config, "n_action_steps", 1))
         self.task = task
         images = {k: v for k, v in policy.config.input_features.items() if k.startswith(f"{OBS_IMAGES}.")}
         self.cameras = tuple(k.removeprefix(f"{OBS_IMAGES}.") for k in images)

@@ -1,6 +1,6 @@
 """`astribot-async-run`: the paper's deployment loop in the sim. Policy inference on its own thread
-at 20 Hz, RTG turning its chunks into 250 Hz servo commands, the cameras rendered only when the
-policy takes an observation.
+at the checkpoint's rate (20 Hz / its `n_action_steps`: the paper's 20 Hz at 1), RTG turning its
+chunks into 250 Hz servo commands, the cameras rendered only when the policy takes an observation.
 
 Clock: simulated time. A chunk observed at t arrives at t + latency, where latency is the
 inference's measured wall time (default) or an injected constant (`--latency`). When the sim runs
@@ -128,17 +128,24 @@ class AsyncRunner:
             synchronous executor is only observed once its chunk is done.
         latency: injected inference latency (s) instead of the measured one; RTG's processing time t2
             is then injected too (`RTGConfig.processing_time`).
-        inference_hz: the most observations per second (the paper's 20 Hz); inference is sequential,
-            so a slower policy is observed as soon as its last chunk is in.
+        inference_hz: the most observations per second; inference is sequential, so a slower policy
+            is observed as soon as its last chunk is in. None: the policy's own rate, 20 Hz /
+            `policy.n_action_steps` (a DuoCore checkpoint's config; the paper's 20 Hz for a policy
+            that declares none).
     """
 
     def __init__(self, env: Any, policy: ChunkPolicy, stream: ActionStream, latency: float | None = None,
-                 inference_hz: float = cv.CONTROL_HZ):
+                 inference_hz: float | None = None):
         if stream.space.representation != policy.representation:
             raise ValueError(f"the action stream blends {stream.space.representation} actions, the policy "
                              f"predicts {policy.representation}")
         if latency is not None and not (math.isfinite(latency) and latency >= 0):
             raise ValueError(f"latency must be a finite number >= 0, got {latency}")
+        if inference_hz is None:
+            steps = getattr(policy, "n_action_steps", 1)
+            if not (isinstance(steps, int) and steps >= 1):
+                raise ValueError(f"the policy's n_action_steps must be a positive integer, got {steps!r}")
+            inference_hz = cv.CONTROL_HZ / steps
         if not inference_hz > 0:
             raise ValueError(f"inference_hz must be positive, got {inference_hz}")
         self.env, self.policy, self.stream = env, policy, stream
@@ -247,7 +254,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--episodes", type=int, default=1)
     parser.add_argument("--seed", type=int, default=1000, help="seed of the first episode")
     parser.add_argument("--latency", type=float, default=None, help="inject this inference latency (s)")
-    parser.add_argument("--inference-hz", type=float, default=cv.CONTROL_HZ)
+    parser.add_argument("--inference-hz", type=float, default=None,
+                        help="observations per second (default: the checkpoint's, 20 Hz / n_action_steps)")
     parser.add_argument("--executor", default="rtg", choices=EXECUTOR_KINDS,
                         help="how chunks are executed: RTG (the checkpoint's settings) or a baseline")
     parser.add_argument("--max-seconds", type=float, default=None, help="cut episodes after this sim time")
@@ -259,7 +267,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         parser.error("--episodes must be at least 1")
     if args.latency is not None and not args.latency >= 0:
         parser.error("--latency must be >= 0 (seconds)")
-    if not args.inference_hz > 0 or (args.max_seconds is not None and not args.max_seconds > 0):
+    if (args.inference_hz is not None and not args.inference_hz > 0
+            or args.max_seconds is not None and not args.max_seconds > 0):
         parser.error("--inference-hz and --max-seconds must be positive")
     if not (args.policy / "config.json").is_file():
         parser.error(f"--policy {args.policy} is not a LeRobot pretrained_model folder (no config.json)")
