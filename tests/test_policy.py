@@ -102,6 +102,40 @@ def test_the_backbone_is_resnet18_at_width_64_and_a_narrower_copy_below():
         DuoCoreConfig(device="cpu", use_group_norm=True, backbone_width=40)
 
 
+def test_random_shift_translates_each_image_and_only_in_training():
+    """`random_shift`: every image is its own replicate-padded copy cropped at an offset in [-pad, pad]^2
+    (offsets differ across the batch); the tokenizer shifts only in training, so inference is as without."""
+    import torch.nn.functional as F
+
+    from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
+    from lerobot_policy_duocore.random_shift import random_shift
+
+    images = torch.arange(16 * 3 * 8 * 8, dtype=torch.float32).view(16, 3, 8, 8)
+    shifted = random_shift(images, 2, torch.Generator().manual_seed(0))
+    padded = F.pad(images, (2, 2, 2, 2), mode="replicate")
+    offsets = []
+    for n in range(16):
+        matches = [(dx, dy) for dx in range(5) for dy in range(5)
+                   if torch.equal(shifted[n], padded[n, :, dy : dy + 8, dx : dx + 8])]
+        assert len(matches) == 1, n
+        offsets.append(matches[0])
+    assert len(set(offsets)) > 5
+    assert random_shift(images, 0) is images
+    with pytest.raises(ValueError, match="pad"):
+        random_shift(images, -1)
+    tokenizer = ImageTokenizer(32, 64, use_group_norm=True, width=16, shift=4)
+    plain = ImageTokenizer(32, 64, use_group_norm=True, width=16)
+    plain.load_state_dict(tokenizer.state_dict())
+    torch.manual_seed(0)
+    batch = torch.randn(2, 3, 64, 64)
+    with torch.no_grad():
+        torch.testing.assert_close(tokenizer.eval()(batch), plain.eval()(batch))
+        assert not torch.allclose(tokenizer.train()(batch), plain.train()(batch))
+    assert DuoCoreConfig(preset="cpu").image_shift == 4 and DuoCoreConfig().image_shift == 0
+    with pytest.raises(ValueError, match="image_shift"):
+        DuoCoreConfig(device="cpu", image_shift=-1)
+
+
 def test_three_224_views_give_148_condition_tokens():
     config = DuoCoreConfig(
         device="cpu",

@@ -19,7 +19,10 @@ from lerobot_policy_duocore.rtg.config import RTGConfig
 #: 4 encoder layers (run once per chunk) and 3 decoder layers (run at every denoising step). "cpu": 64x64
 #: images (4 tokens per camera) through the ResNet-18 layout at half its width (32-256 channels: a quarter of
 #: its FLOPs; measured here, batch 16, 3 cameras: 68 training samples/s against 21 at full width and 64 px;
-#: 112 px at full width trained at 11-12 in lerobot-train), a narrower, shallower transformer. Both see
+#: 112 px at full width trained at 11-12 in lerobot-train), a narrower, shallower transformer, and images
+#: randomly shifted by up to 4 px in training (`image_shift`, DrQ's augmentation: `cpu_v2`, without it, did
+#: not follow the toy when only the toy moved, a sign of telling its 74 demonstrations apart by their
+#: background; README). Both see
 #: the cameras and the robot state, as the paper's policy does. "state": no cameras; the robot state and the
 #: task's privileged object state (`observation.environment_state`), two tokens, for fast CPU training of a
 #: state-based policy. The CPU presets predict the clean chunk ("sample"), which fits in far fewer steps:
@@ -52,6 +55,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "relative_ee": False,
         "image_size": None,
         "backbone_width": 64,
+        "image_shift": 0,
         "dim_model": 384,
         "n_heads": 6,
         "dim_feedforward": 1536,
@@ -70,6 +74,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "relative_ee": False,
         "image_size": 64,
         "backbone_width": 32,
+        "image_shift": 4,
         "dim_model": 128,
         "n_heads": 4,
         "dim_feedforward": 512,
@@ -88,6 +93,7 @@ PRESETS: dict[str, dict[str, object]] = {
         "relative_ee": False,
         "image_size": None,
         "backbone_width": 64,
+        "image_shift": 0,
         "dim_model": 128,
         "n_heads": 4,
         "dim_feedforward": 512,
@@ -174,6 +180,8 @@ class DuoCoreConfig(PreTrainedConfig):
         n_action_steps: actions executed from each chunk before the next inference (the deployment
             loop, `astribot-bench` and `astribot-async-run`, observes every n_action_steps / 20 Hz).
         image_size: square size images are resized to before the backbone (None: as recorded).
+        image_shift: training augmentation: each camera image, after resizing, is shifted by up to this
+            many pixels (`random_shift`, DrQ's; 0: off).
         backbone_width: the channels of the backbone's first stage, doubled at each of the next three (64:
             ResNet-18's 64-128-256-512); its cost grows with the square.
         use_group_norm: GroupNorm instead of BatchNorm in the backbone, for very small batches (measured
@@ -229,6 +237,7 @@ class DuoCoreConfig(PreTrainedConfig):
 
     image_size: int | None = None
     backbone_width: int | None = None
+    image_shift: int | None = None
     use_group_norm: bool = False
     dim_model: int | None = None
     n_heads: int | None = None
@@ -301,6 +310,8 @@ class DuoCoreConfig(PreTrainedConfig):
         if self.backbone_width < 1 or self.use_group_norm and self.backbone_width % 16:
             raise ValueError(f"backbone_width must be a positive number of channels (a multiple of 16 with "
                              f"use_group_norm: 16 per group), got {self.backbone_width}")
+        if self.image_shift < 0:
+            raise ValueError(f"image_shift must be >= 0 pixels, got {self.image_shift}")
         if self.image_size is not None and self.image_size < BACKBONE_STRIDE:
             raise ValueError(f"image_size must be at least {BACKBONE_STRIDE} (the backbone's stride)")
         if self.inference_scheduler not in INFERENCE_SCHEDULERS:

@@ -7,6 +7,8 @@ import torch.nn.functional as F
 from torch import Tensor, nn
 from torchvision.models.resnet import BasicBlock, conv1x1
 
+from lerobot_policy_duocore.random_shift import random_shift
+
 
 def resnet_small(use_group_norm: bool, width: int = 64) -> nn.Sequential:
     """The ResNet-18 layout without its pooling and classifier: a stem (7x7 convolution, stride 2, and
@@ -48,11 +50,12 @@ class ImageTokenizer(nn.Module):
         dim: token width.
         image_size: square size images are resized to first (None: unchanged).
         use_group_norm, width: see `resnet_small`.
+        shift: in training, each resized image is shifted by up to this many pixels (`random_shift`).
     """
 
-    def __init__(self, dim: int, image_size: int | None, use_group_norm: bool, width: int = 64):
+    def __init__(self, dim: int, image_size: int | None, use_group_norm: bool, width: int = 64, shift: int = 0):
         super().__init__()
-        self.image_size = image_size
+        self.image_size, self.shift = image_size, shift
         self.backbone = resnet_small(use_group_norm, width)
         self.project = nn.Conv2d(8 * width, dim, kernel_size=1)
 
@@ -61,6 +64,8 @@ class ImageTokenizer(nn.Module):
             images = F.interpolate(
                 images, size=(self.image_size,) * 2, mode="bilinear", antialias=True, align_corners=False
             )
+        if self.training:
+            images = random_shift(images, self.shift)
         # A channels-last input makes every convolution run channels-last (~1.3x faster on CPU here);
         # the weights stay contiguous, as checkpoints and optimizer states need.
         features = self.project(self.backbone(images.contiguous(memory_format=torch.channels_last)))

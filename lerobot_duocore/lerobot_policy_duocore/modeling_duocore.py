@@ -52,7 +52,7 @@ class ConditionEncoder(nn.Module):
         if self.cameras:
             image_shape = next(iter(config.image_features.values())).shape
             self.tokenizer = ImageTokenizer(
-                dim, config.image_size, config.use_group_norm, config.backbone_width
+                dim, config.image_size, config.use_group_norm, config.backbone_width, config.image_shift
             )
             cells = config.tokens_per_camera(image_shape)
             self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
