@@ -351,14 +351,14 @@ def test_input_noise_shows_the_policy_noisy_inputs_in_training_only(tiny_dataset
     policy, pre, _, dataset = from_dataset(tiny_dataset, input_noise=0.05, use_environment_state=True)
     batch = pre(first_batch(_dataset_for(policy.config, tiny_dataset), batch_size=16))
     seen = {}
-    original = policy.model.encoder.forward
+    original = policy.model.encoder.tokens
 
     def encode(inputs):
         seen.update({k: inputs[k].clone() for k in ("observation.state", "observation.environment_state")
                      if k in inputs})
         return original(inputs)
 
-    policy.model.encoder.forward = encode
+    policy.model.encoder.tokens = encode
     policy.train()
     policy.forward(batch)
     assert set(seen) == {"observation.state", "observation.environment_state"}
@@ -379,6 +379,65 @@ def test_fourier_features_are_the_entries_then_their_sines_and_cosines_at_octave
     torch.testing.assert_close(fourier_features(x, 2), expected)
     assert fourier_features(x, 0) is x
     assert fourier_features(x, 2).shape[-1] == fourier_width(2, 2) == 10
+
+
+def test_object_state_head_makes_the_images_locate_the_objects_in_training_only(tiny_dataset, tmp_path):
+    """`object_state_weight`: in training, loss = denoising + lambda x the MSE of a linear head that reads
+    only the image tokens against the dataset's min-max normalized object state (which the policy is not
+    given); its gradient reaches the backbone; a deployed policy needs no object state, and a checkpoint
+    reloads with the head."""
+    policy, pre, post, dataset = from_dataset(tiny_dataset, object_state_weight=2.0)
+    meta = LeRobotDatasetMetadata(TINY_REPO, root=tiny_dataset)
+    env = meta.stats["observation.environment_state"]
+    assert policy.config.object_state_size == len(env["min"]) == 9  # ThrowToy: the toy's pose
+    assert "observation.environment_state" not in policy.config.input_features
+    raw = first_batch(dataset)
+    batch = pre(raw)
+    torch.testing.assert_close(batch["observation.environment_state"], raw["observation.environment_state"])
+
+    policy.train()
+    torch.manual_seed(3)
+    loss, parts = policy.forward(batch)
+    assert loss.item() == pytest.approx(parts["denoise_loss"] + 2.0 * parts["object_state_loss"], rel=1e-5)
+    low, high = (torch.as_tensor(env[k], dtype=torch.float32) for k in ("min", "max"))
+    target = 2 * (batch["observation.environment_state"] - low) / (high - low) - 1
+    head = policy.model.object_state.head
+    policy.eval()  # the same image tokens (no random shift) for the two reads below
+    tokens = policy.model.encoder.tokens(batch)[:, : policy.model.encoder.n_image_tokens]
+    expected = torch.nn.functional.mse_loss(head(tokens.flatten(1)), target)
+    got = policy.model.object_state(tokens, batch["observation.environment_state"])
+    torch.testing.assert_close(got, expected)
+    moved_state = {**batch, "observation.state": batch["observation.state"] + 0.5}
+    moved_tokens = policy.model.encoder.tokens(moved_state)[:, : policy.model.encoder.n_image_tokens]
+    torch.testing.assert_close(moved_tokens, tokens)  # the head sees the images alone
+
+    policy.train()
+    policy.zero_grad()
+    policy.model.object_state(policy.model.encoder.tokens(batch)[:, : policy.model.encoder.n_image_tokens],
+                              batch["observation.environment_state"]).backward()
+    assert policy.model.encoder.tokenizer.backbone[0].weight.grad.abs().sum() > 0
+
+    policy.eval()
+    deployed = {k: v for k, v in batch.items() if k != "observation.environment_state"}
+    noise = torch.randn(4, 32, 29, generator=torch.Generator().manual_seed(1))
+    expected_chunk = policy.predict_action_chunk(deployed, noise=noise)
+    policy.save_pretrained(tmp_path)
+    reloaded = DuoCorePolicy.from_pretrained(tmp_path).eval()
+    assert reloaded.config.object_state_size == 9
+    got = reloaded.predict_action_chunk(deployed, noise=noise)
+    torch.testing.assert_close(got, expected_chunk, rtol=0, atol=0)
+    torch.testing.assert_close(reloaded.model.object_state.env_max, high)
+
+    with pytest.raises(ValueError, match="use_environment_state"):
+        from_dataset(tiny_dataset, object_state_weight=1.0, use_environment_state=True)
+    with pytest.raises(ValueError, match="camera"):
+        from_dataset(tiny_dataset, object_state_weight=1.0, cameras=[])
+    with pytest.raises(ValueError, match="object_state_weight"):
+        DuoCoreConfig(device="cpu", object_state_weight=-1.0)
+    no_env = DuoCoreConfig(**SMALL, object_state_weight=1.0, input_features=paper_features(size=32),
+                           output_features={"action": PolicyFeature(FeatureType.ACTION, (29,))})
+    with pytest.raises(ValueError, match="observation.environment_state"):
+        no_env.validate_features()
 
 
 def test_input_range_floor_widens_nearly_constant_inputs_for_preprocessor_and_policy(tiny_dataset):

@@ -173,6 +173,12 @@ class DuoCoreConfig(PreTrainedConfig):
             base command whose label the perturbation executed since the chunk's first frame has moved by
             more than this (m): noise that frame cannot predict (`perturbation_mask.py`); 0: keep all.
             EE action representations only.
+        object_state_weight: lambda > 0 adds an auxiliary loss in training: a linear head regresses the
+            dataset's object state (`observation.environment_state`, normalized) from the image tokens,
+            lambda times its mean squared error added to the denoising loss (`object_state_head.py`), so
+            that the vision encoder must locate the objects; an image policy only (not with
+            `use_environment_state`), which never needs the object state at inference. 0: off.
+        object_state_size: the object state's entries, filled from the dataset (kept for a checkpoint).
         action_representation: which dataset column the policy learns and outputs
             (`astribot_gym.recording.schema.ACTION_COLUMNS`): "ee_delta_ego" (the paper's, column
             `action`), "ee_delta_base", "ee_abs" or "joint".
@@ -221,6 +227,8 @@ class DuoCoreConfig(PreTrainedConfig):
     input_range_floor: float = 0.0
     input_noise: float = 0.0
     perturbation_tolerance: float = 0.0
+    object_state_weight: float = 0.0
+    object_state_size: int | None = None
 
     n_obs_steps: int = 1
     chunk_size: int = 32
@@ -294,6 +302,8 @@ class DuoCoreConfig(PreTrainedConfig):
             raise ValueError(f"input_range_floor must be >= 0 (the entries' units), got {self.input_range_floor}")
         if not self.input_noise >= 0:
             raise ValueError(f"input_noise must be >= 0 (normalized units), got {self.input_noise}")
+        if not self.object_state_weight >= 0:
+            raise ValueError(f"object_state_weight must be >= 0, got {self.object_state_weight}")
         if not self.perturbation_tolerance >= 0:
             raise ValueError(f"perturbation_tolerance must be >= 0 (m), got {self.perturbation_tolerance}")
         if self.perturbation_tolerance and self.action_representation == "joint":
@@ -362,6 +372,8 @@ class DuoCoreConfig(PreTrainedConfig):
                 raise ValueError(f"cameras {sorted(missing)} are not in the dataset (it has {sorted(available)})")
             dropped = {key for name, key in available.items() if name not in self.cameras}
             self.input_features = {k: v for k, v in self.input_features.items() if k not in dropped}
+        if self.object_state_weight:
+            self._validate_object_state()
         if not self.use_environment_state:
             self.input_features = {k: v for k, v in self.input_features.items() if k != OBS_ENV_STATE}
         elif self.env_state_feature is None:
@@ -410,6 +422,22 @@ class DuoCoreConfig(PreTrainedConfig):
                 f"{column!r}, which the dataset lacks (its action columns: {sorted(self.output_features)})"
             )
         self.output_features = {ACTION: PolicyFeature(type=FeatureType.ACTION, shape=tuple(shape))}
+
+    def _validate_object_state(self) -> None:
+        """`object_state_weight`'s needs: cameras, the dataset's object state (its size kept in
+        `object_state_size`, since the policy is not given it as an input) and no object-state input."""
+        if self.use_environment_state:
+            raise ValueError("object_state_weight teaches the images what the object state tells; with "
+                             "use_environment_state the policy is given it: set one of them")
+        if not self.image_features:
+            raise ValueError("object_state_weight regresses the object state from the image tokens: "
+                             "it needs a camera")
+        feature = self.input_features.get(OBS_ENV_STATE)
+        if feature is not None:
+            self.object_state_size = feature.shape[0]
+        elif self.object_state_size is None:
+            raise ValueError(f"object_state_weight needs the dataset's '{OBS_ENV_STATE}' (recorded by "
+                             "astribot-collect)")
 
     def get_optimizer_preset(self) -> AdamWConfig:
         return AdamWConfig(

@@ -28,6 +28,7 @@ from lerobot_policy_duocore.fourier_features import fourier_features, fourier_wi
 from lerobot_policy_duocore.image_tokenizer import ImageTokenizer
 from lerobot_policy_duocore.input_ranges import floor_ranges
 from lerobot_policy_duocore.object_offsets import OBS_OBJECT_OFFSETS, ObjectOffsets, offset_range, position_entries
+from lerobot_policy_duocore.object_state_head import ObjectStateHead
 from lerobot_policy_duocore.perturbation_mask import PerturbationMask
 from lerobot_policy_duocore.relative_chunks import STAT_KEYS, RelativeEEChunks, relative_range, scale_by_stats
 
@@ -49,12 +50,14 @@ class ConditionEncoder(nn.Module):
         super().__init__()
         dim = config.dim_model
         self.cameras = list(config.image_features)
+        self.n_image_tokens = 0
         if self.cameras:
             image_shape = next(iter(config.image_features.values())).shape
             self.tokenizer = ImageTokenizer(
                 dim, config.image_size, config.use_group_norm, config.backbone_width, config.image_shift
             )
             cells = config.tokens_per_camera(image_shape)
+            self.n_image_tokens = len(self.cameras) * cells
             self.camera_embedding = nn.Parameter(torch.randn(len(self.cameras), cells, dim) * 0.02)
         # one token per vector input (batch key), each with its linear layer and modality embedding
         sizes = {OBS_STATE: config.robot_state_feature, OBS_ENV_STATE: config.env_state_feature}
@@ -86,7 +89,7 @@ class ConditionEncoder(nn.Module):
         )
 
     def tokens(self, batch: dict[str, Tensor]) -> Tensor:
-        """The condition tokens before the encoder (B, N, dim)."""
+        """The condition tokens before the encoder (B, N, dim): the `n_image_tokens` image tokens first."""
         tokens = []
         if self.cameras:
             batch_size = batch[self.cameras[0]].shape[0]
@@ -106,13 +109,20 @@ class ConditionEncoder(nn.Module):
 
 
 class DuoCoreModel(nn.Module):
-    """Condition encoder + action denoiser + the DDPM schedule (training) and the sampler (inference)."""
+    """Condition encoder + action denoiser + the DDPM schedule (training) and the sampler (inference),
+    and with `object_state_weight` the auxiliary object-state head (training only), whose normalization
+    takes `env_stats`, the object state's dataset stats (None: from a checkpoint)."""
 
-    def __init__(self, config: DuoCoreConfig):
+    def __init__(self, config: DuoCoreConfig, env_stats: dict | None = None):
         super().__init__()
         self.config = config
         self.action_dim = config.action_feature.shape[0]
         self.encoder = ConditionEncoder(config)
+        self.object_state: ObjectStateHead | None = None
+        if config.object_state_weight:
+            self.object_state = ObjectStateHead(self.encoder.n_image_tokens, config.dim_model,
+                                                config.object_state_size,
+                                                config.normalization_mapping["ENV"], env_stats)
         self.denoiser = ActionDenoiser(
             self.action_dim,
             config.chunk_size,
@@ -142,12 +152,28 @@ class DuoCoreModel(nn.Module):
             weights[slices["base"]] = config.base_loss_weight
         self.register_buffer("loss_weights", weights / weights.mean(), persistent=False)
 
-    def loss(self, batch: dict[str, Tensor], target: Tensor, drop: Tensor | None) -> Tensor:
-        """Denoising MSE on a (B, T, A) normalized target chunk: against the added noise
+    def loss(self, batch: dict[str, Tensor], target: Tensor, drop: Tensor | None) -> dict[str, Tensor]:
+        """The training loss, {"loss"}, with the object-state head also its parts, "denoise_loss" and
+        "object_state_loss".
+
+        Denoising: the MSE on a (B, T, A) normalized target chunk against the added noise
         (`prediction_type="epsilon"`) or the clean chunk ("sample"), each action entry's squared error
         weighted by `loss_weights` (`base_loss_weight`), averaged over the entries `drop` ((B, T) per step
-        or (B, T, A) per entry) leaves in."""
-        memory = self.denoiser.memory(self.encoder(batch))
+        or (B, T, A) per entry) leaves in. With the object-state head, loss = denoising +
+        `object_state_weight` x its MSE on the batch's raw `observation.environment_state`."""
+        tokens = self.encoder.tokens(batch)
+        denoise = self._denoising_loss(self.encoder.encoder(tokens), target, drop)
+        if self.object_state is None:
+            return {"loss": denoise}
+        if OBS_ENV_STATE not in batch:
+            raise KeyError(f"object_state_weight trains on the batch's '{OBS_ENV_STATE}', which it lacks")
+        aux = self.object_state(tokens[:, : self.encoder.n_image_tokens], batch[OBS_ENV_STATE])
+        return {"loss": denoise + self.config.object_state_weight * aux, "denoise_loss": denoise,
+                "object_state_loss": aux}
+
+    def _denoising_loss(self, condition: Tensor, target: Tensor, drop: Tensor | None) -> Tensor:
+        """The denoising MSE (`loss`) given the encoded condition tokens."""
+        memory = self.denoiser.memory(condition)
         noise = torch.randn_like(target)
         steps = torch.randint(0, self.config.num_train_timesteps, (target.shape[0],), device=target.device)
         noisy = self.train_scheduler.add_noise(target, noise, steps)
@@ -207,7 +233,7 @@ class DuoCorePolicy(PreTrainedPolicy):
         self.config = config
         if dataset_stats is not None:  # normalized as the preprocessor normalizes (`input_ranges.py`)
             dataset_stats = floor_ranges(dataset_stats, (OBS_STATE, OBS_ENV_STATE), config.input_range_floor)
-        self.model = DuoCoreModel(config)
+        self.model = DuoCoreModel(config, (dataset_stats or {}).get(OBS_ENV_STATE))
         action_stats = (dataset_stats or {}).get(config.action_column, {})
         for key in STAT_KEYS:
             value = action_stats.get(key)
@@ -335,7 +361,7 @@ class DuoCorePolicy(PreTrainedPolicy):
                               "(lerobot-train does) or set use_rtg=false")
 
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict]:
-        """Training loss (the denoising MSE, `DuoCoreModel.loss`) of a batch."""
+        """Training loss of a batch (`DuoCoreModel.loss`) and its parts, as floats."""
         if self.config.action_column == ACTION:
             target, is_pad = batch[ACTION], batch.get(f"{ACTION}_is_pad")
         elif self.targets is not None:
@@ -360,6 +386,6 @@ class DuoCorePolicy(PreTrainedPolicy):
         if self.training and self.config.input_noise:  # what the policy sees, after its targets are made
             noise = self.config.input_noise
             batch = {**batch, **{key: batch[key] + noise * torch.randn_like(batch[key])
-                                 for key in (OBS_STATE, OBS_ENV_STATE) if key in batch}}
-        loss = self.model.loss(self._with_offsets(batch), target, drop)
-        return loss, {"loss": loss.item()}
+                                 for key in (OBS_STATE, OBS_ENV_STATE) if key in self.model.encoder.vectors}}
+        losses = self.model.loss(self._with_offsets(batch), target, drop)
+        return losses["loss"], {key: value.item() for key, value in losses.items()}
