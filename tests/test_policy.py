@@ -402,19 +402,21 @@ def test_object_state_head_makes_the_images_locate_the_objects_in_training_only(
     low, high = (torch.as_tensor(env[k], dtype=torch.float32) for k in ("min", "max"))
     target = 2 * (batch["observation.environment_state"] - low) / (high - low) - 1
     head = policy.model.object_state.head
+
+    def image_tokens(inputs):
+        return policy.model.encoder.tokens(inputs)[:, : policy.model.encoder.n_image_tokens]
+
     policy.eval()  # the same image tokens (no random shift) for the two reads below
-    tokens = policy.model.encoder.tokens(batch)[:, : policy.model.encoder.n_image_tokens]
+    tokens = image_tokens(batch)
     expected = torch.nn.functional.mse_loss(head(tokens.flatten(1)), target)
     got = policy.model.object_state(tokens, batch["observation.environment_state"])
     torch.testing.assert_close(got, expected)
     moved_state = {**batch, "observation.state": batch["observation.state"] + 0.5}
-    moved_tokens = policy.model.encoder.tokens(moved_state)[:, : policy.model.encoder.n_image_tokens]
-    torch.testing.assert_close(moved_tokens, tokens)  # the head sees the images alone
+    torch.testing.assert_close(image_tokens(moved_state), tokens)  # the head sees the images alone
 
     policy.train()
     policy.zero_grad()
-    policy.model.object_state(policy.model.encoder.tokens(batch)[:, : policy.model.encoder.n_image_tokens],
-                              batch["observation.environment_state"]).backward()
+    policy.model.object_state(image_tokens(batch), batch["observation.environment_state"]).backward()
     assert policy.model.encoder.tokenizer.backbone[0].weight.grad.abs().sum() > 0
 
     policy.eval()
