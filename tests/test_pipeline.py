@@ -239,6 +239,19 @@ def test_the_pipeline_collects_trains_evaluates_and_resumes(tmp_path, capsys):
     assert json.loads((evaluation / "eval_info.json").read_text())["overall"]["n_episodes"] == 1
 
 
+def test_the_cpu_preset_records_png_images_the_loader_decodes_cheaply(tmp_path):
+    """The image preset trains from PNG frames, not MP4 (the loader's video decoding cost 35-50 % of its
+    training throughput here), in a dataset of its own beside the video one."""
+    args = pipeline.parse_args(["--task", "ThrowToy", "--preset", "cpu", "--episodes", "1", "--workers", "1"])
+    root = pipeline.PIPELINE_PRESETS["cpu"].dataset_dir(tmp_path)
+    assert root != pipeline.PIPELINE_PRESETS["state"].dataset_dir(tmp_path)
+    assert pipeline.collect_stage(args, root)["episodes"] == 1
+    dataset = LeRobotDataset("astribot/ThrowToy", root=root)
+    assert not dataset.meta.video_keys
+    assert sorted(dataset.meta.image_keys) == sorted(f"observation.images.{c}" for c in cv.CAMERAS)
+    assert dataset[0]["observation.images.head"].shape == (3, 64, 64)
+
+
 def test_a_tasks_training_arguments_reach_lerobot_train_and_a_train_arg_overrides_them(tmp_path):
     import draccus
 

@@ -4,10 +4,11 @@
 
 Stages, each resumable (a rerun continues where the last one stopped):
 1. **collect** the paper's number of demonstrations (or `--episodes`) with `astribot-collect` into
-   OUT/<task>/dataset_<res>px, reusing a dataset that already has them (and adding to one that has
-   fewer; one that has more is trained on its first `--episodes`). The `state` preset then derives a
-   copy without the videos (LeRobot's `dataset_tools.remove_feature`), so training does not decode
-   images it never uses.
+   OUT/<task>/dataset_<res>px (MP4 videos) or, for the `cpu` preset, dataset_<res>px_png (PNG images,
+   which the loader decodes at a fraction of a video's cost), reusing a dataset that already has them
+   (and adding to one that has fewer; one that has more is trained on its first `--episodes`). The
+   `state` preset then derives a copy without the videos (LeRobot's `dataset_tools.remove_feature`), so
+   training does not decode images it never uses.
 2. **train** with the real `lerobot-train` CLI (offline, its progress shown), `--steps` steps, or
    until `--time-budget` minutes have passed (then the last checkpoint counts); a rerun resumes
    from the last checkpoint (`--resume=true`).
@@ -41,20 +42,26 @@ from astribot_gym.tasks import TASKS, get_task
 @dataclass(frozen=True)
 class PipelinePreset:
     """What `--preset` sets beyond DuoCore's own preset (the policy's inputs, sizes, targets and
-    learning rate): the recording resolution and the training run (measured throughput on this 2-core
-    CPU in the README)."""
+    learning rate): the recording resolution and storage and the training run (measured throughput on
+    this 2-core CPU in the README). `use_videos=False` records PNG images: on this CPU the loader's video
+    decoding took cores from the `cpu` preset's training (README: 40-47 samples/s from MP4, 74 from PNG)."""
 
     resolution: int
     steps: int
     batch_size: int
     device: str
     state_only: bool = False
+    use_videos: bool = True
+
+    def dataset_dir(self, task_dir: Path) -> Path:
+        """Where this preset's recordings live (presets of one resolution and storage share them)."""
+        return task_dir / f"dataset_{self.resolution}px{'' if self.use_videos else '_png'}"
 
 
-#: `state`: 6000 steps take about 25 minutes here; `cpu`: 8000 steps about 1 h 52 min (README).
+#: `state`: 6000 steps take about 25 minutes here; `cpu`: 14000 steps about 1 h 20 min (README).
 PIPELINE_PRESETS = {
     "state": PipelinePreset(resolution=64, steps=6000, batch_size=64, device="cpu", state_only=True),
-    "cpu": PipelinePreset(resolution=64, steps=8000, batch_size=32, device="cpu"),
+    "cpu": PipelinePreset(resolution=64, steps=14000, batch_size=32, device="cpu", use_videos=False),
     "paper": PipelinePreset(resolution=224, steps=100000, batch_size=64, device="cuda"),
 }
 
@@ -112,12 +119,13 @@ def collect_stage(args: argparse.Namespace, root: Path) -> dict[str, Any]:
     """The dataset at `root` with at least `args.episodes` demonstrations."""
     from lerobot_policy_duocore.sim import collect
 
+    preset = PIPELINE_PRESETS[args.preset]
     have = _episodes(root)
     if have < args.episodes:
         print(f"[collect] {root}: {have} of {args.episodes} demonstrations; recording the rest", flush=True)
         collect.main(["--task", args.task, "--episodes", str(args.episodes), "--root", str(root), "--resolution",
-                      str(PIPELINE_PRESETS[args.preset].resolution), "--workers", str(args.workers),
-                      "--repo-id", f"astribot/{args.task}", *(["--resume"] if have else [])])
+                      str(preset.resolution), "--video" if preset.use_videos else "--images", "--workers",
+                      str(args.workers), "--repo-id", f"astribot/{args.task}", *(["--resume"] if have else [])])
     else:
         print(f"[collect] {root}: {have} demonstrations, reused", flush=True)
     info = json.loads((root / "meta" / "info.json").read_text())
@@ -247,7 +255,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     run_dir = task_dir / (args.name or args.preset)
     run_dir.mkdir(parents=True, exist_ok=True)
     repo_id = f"astribot/{args.task}"
-    source = task_dir / f"dataset_{preset.resolution}px"
+    source = preset.dataset_dir(task_dir)
     dataset = collect_stage(args, source)
     train_data = state_only_dataset(source, task_dir / f"dataset_{preset.resolution}px_state", repo_id) \
         if preset.state_only else source
