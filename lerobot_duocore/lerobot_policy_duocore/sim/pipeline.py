@@ -124,8 +124,9 @@ def collect_stage(args: argparse.Namespace, root: Path) -> dict[str, Any]:
     if have < args.episodes:
         print(f"[collect] {root}: {have} of {args.episodes} demonstrations; recording the rest", flush=True)
         collect.main(["--task", args.task, "--episodes", str(args.episodes), "--root", str(root), "--resolution",
-                      str(preset.resolution), "--video" if preset.use_videos else "--images", "--workers",
-                      str(args.workers), "--repo-id", f"astribot/{args.task}", *(["--resume"] if have else [])])
+                      str(preset.resolution), "--video" if preset.use_videos else "--images",
+                      "--workers", str(args.workers), "--repo-id", f"astribot/{args.task}",
+                      *(["--resume"] if have else [])])
     else:
         print(f"[collect] {root}: {have} demonstrations, reused", flush=True)
     info = json.loads((root / "meta" / "info.json").read_text())
