@@ -20,7 +20,7 @@ from astribot_gym.bench import cli
 from astribot_gym.bench.outcome import EpisodeOutcome, failure_reason
 from astribot_gym.bench.record import TrialRecord
 from astribot_gym.bench.seeds import EVALUATION_SEED_START, check_collection_seeds, evaluation_seeds
-from astribot_gym.bench.table import format_markdown, format_table, summarize
+from astribot_gym.bench.table import format_markdown, format_measures, format_table, summarize
 from astribot_gym.tasks import TASKS, get_task
 from astribot_gym.tasks.paper_table import PAPER_RESULTS
 
@@ -74,6 +74,21 @@ def test_subtask_denominators_count_only_the_trials_that_reached_the_subtask():
     policy = summarize("ThrowToy", trials, demos=None, policy=True)  # a checkpoint whose dataset is elsewhere
     assert "? (74)" in format_markdown([policy]) and "expert" not in format_table([policy])
     assert "| 50 (74) |" in format_markdown([summarize("ThrowToy", trials, demos=50, policy=True)])
+
+
+def test_a_task_measure_is_summarized_over_the_trials_that_define_it_and_old_records_still_load():
+    trials = [outcome("ThrowToy", seed, {"pick_up": "success", "throw": "success"}) for seed in (1, 2, 3)]
+    for trial, distance in zip(trials, (2.6, None, 1.8)):
+        trial.measures = {"landing_distance": distance}
+    summary = summarize("ThrowToy", trials, demos=None)
+    assert summary["measures"] == {"landing_distance": {"n": 2, "trials": 3, "min": 1.8, "median": 2.2,
+                                                        "mean": 2.2, "max": 2.6}}
+    assert format_measures([summary]) == [
+        "ThrowToy landing_distance: min 1.8, median 2.2, mean 2.2, max 2.6 (2 of 3 trials)"]
+    assert summarize("StoreCatFood", [], demos=None)["measures"] == {}
+    old = trials[0].to_json()
+    del old["measures"]  # a record written before measures existed
+    assert EpisodeOutcome.from_json(old).measures == {}
 
 
 def test_failure_reasons_come_from_the_subtask_conditions():

@@ -35,7 +35,7 @@ from astribot_gym.bench.backends import ProcessBackend, RayBackend
 from astribot_gym.bench.outcome import EpisodeOutcome
 from astribot_gym.bench.record import TrialRecord
 from astribot_gym.bench.seeds import EVALUATION_SEED_START, evaluation_seeds
-from astribot_gym.bench.table import format_markdown, format_table, summarize
+from astribot_gym.bench.table import format_markdown, format_measures, format_table, summarize
 from astribot_gym.bench.trial import EXECUTIONS, AgentSpec, run_trial
 from astribot_gym.tasks import TASKS, get_task
 
@@ -161,11 +161,16 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     }
     out.mkdir(parents=True, exist_ok=True)
     (out / "results.json").write_text(json.dumps(payload, indent=2) + "\n")
+    measures = format_measures(summaries)
     markdown = format_markdown(summaries)
+    if measures:
+        markdown += "\n\n" + "\n".join(f"- {line}" for line in measures)
     (out / "results.md").write_text(
         f"# astribot-bench: {agent.name}\n\n{payload['date']}, `{args.command}`; seeds {EVALUATION_SEED_START} + {args.seed_offset} + i. Paper: DuoCore-WB on the real S1.\n\n"
         + markdown + "\n")
     print(format_table(summaries))
+    for line in measures:
+        print(f"  {line}")
     for s in summaries:
         for reason, count in s["failure_reasons"].items():
             print(f"  {s['task']} failures: {count} x {reason}")

@@ -23,6 +23,8 @@ class EpisodeOutcome:
         sim_seconds, wall_seconds: the episode's simulated and wall-clock duration.
         tipped: whether the robot tipped (`TipMonitor`); max_wheel_lift: the largest wheel lift (m).
         extra: runner statistics (a policy's chunk count and latency).
+        measures: the task's named quantities at the episode's end (`TaskSpec.measures`; None where
+            undefined, e.g. a throw that never landed).
     """
 
     task: str
@@ -38,13 +40,15 @@ class EpisodeOutcome:
     tipped: bool
     max_wheel_lift: float
     extra: dict[str, Any] = field(default_factory=dict)
+    measures: dict[str, float | None] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
 
     @classmethod
     def from_json(cls, payload: dict[str, Any]) -> EpisodeOutcome:
-        return cls(**{k: payload[k] for k in cls.__dataclass_fields__})
+        """Also reads records written before a field was added (that field then takes its default)."""
+        return cls(**{k: payload[k] for k in cls.__dataclass_fields__ if k in payload})
 
 
 def failure_reason(status: dict[str, str], conditions: dict[str, dict[str, bool]]) -> tuple[str | None, str | None]:
@@ -80,4 +84,5 @@ def outcome_from_info(task: str, seed: int, info: dict[str, Any], sim_seconds: f
         conditions={k: {n: bool(v) for n, v in flags.items()} for k, flags in info["conditions"].items()},
         sim_seconds=round(float(sim_seconds), 3), wall_seconds=round(float(wall_seconds), 2),
         tipped=bool(info["tipped"]), max_wheel_lift=round(float(max_wheel_lift), 4), extra=dict(extra or {}),
+        measures={k: None if v is None else round(float(v), 4) for k, v in info.get("measures", {}).items()},
     )

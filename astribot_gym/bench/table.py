@@ -7,6 +7,8 @@ from __future__ import annotations
 from collections import Counter
 from typing import Any
 
+import numpy as np
+
 from astribot_gym.bench.outcome import EpisodeOutcome
 from astribot_gym.tasks import get_task
 from astribot_gym.tasks.paper_table import PAPER_RESULTS
@@ -34,7 +36,30 @@ def summarize(task: str, outcomes: list[EpisodeOutcome], demos: int | None,
         "subtasks": rows,
         "failure_reasons": dict(reasons.most_common()),
         "failed_seeds": [o.seed for o in outcomes if not o.success],
+        "measures": {name: _statistics([o.measures.get(name) for o in outcomes])
+                     for name in get_task(task).measures},
     }
+
+
+def _statistics(values: list[float | None]) -> dict[str, Any]:
+    """n: the trials where the measure is defined, of `trials`; their min, median, mean and max."""
+    defined = np.array([v for v in values if v is not None], dtype=float)
+    stats = {"n": len(defined), "trials": len(values)}
+    if len(defined):
+        stats.update({k: round(float(f(defined)), 3) for k, f in
+                      (("min", np.min), ("median", np.median), ("mean", np.mean), ("max", np.max))})
+    return stats
+
+
+def format_measures(summaries: list[dict[str, Any]]) -> list[str]:
+    """One line per task measure: its statistics over the trials where it is defined."""
+    lines = []
+    for s in summaries:
+        for name, st in s.get("measures", {}).items():
+            spread = (f"min {st['min']}, median {st['median']}, mean {st['mean']}, max {st['max']}"
+                      if st["n"] else "never defined")
+            lines.append(f"{s['task']} {name}: {spread} ({st['n']} of {st['trials']} trials)")
+    return lines
 
 
 def _frac(counts: dict[str, int] | None) -> str:

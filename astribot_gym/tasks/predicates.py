@@ -239,6 +239,11 @@ class Landing:
         self.landing_distance(ctx)
         return ctx.memory[self]["released"]
 
+    def judged_distance(self, ctx: TaskContext) -> float | None:
+        """The landing distance as the predicates built on this landing have judged it so far, without
+        judging anything (a throw is only judged while its subtask is active): a task measure."""
+        return ctx.memory.get(self, {}).get("distance")
+
 
 @dataclass(frozen=True)
 class ReleasedInFlight:

@@ -74,6 +74,9 @@ class TaskSpec:
             the arms clear of (`wbc.obstacles`); an env made with `ik_obstacles=()` ignores them.
         ik_held: bodies the hands carry near the obstacles: while a hand grasps one, the IK keeps it
             clear of them too (`wbc.held_objects`; `ik_held=()` turns it off).
+        measures: named quantities of an episode beyond its verdict (ThrowToy's landing distance, m),
+            each read from the context without changing it, None until defined: `info["measures"]`,
+            and per trial and summarized in `astribot-bench`'s results.
     """
 
     name: str
@@ -89,3 +92,4 @@ class TaskSpec:
     render_camera: str = "follow"
     ik_obstacles: tuple[str, ...] = ()
     ik_held: tuple[str, ...] = ()
+    measures: Mapping[str, Callable[["TaskContext"], float | None]] = field(default_factory=dict)

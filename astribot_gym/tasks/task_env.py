@@ -27,7 +27,8 @@ class TaskEnv(AstribotEnv):
     truncated at the task's time limit. `info` holds `subtasks` (name -> "pending" / "success" /
     "failed"), `conditions` (subtask -> the named flags behind its verdict, as of its last
     evaluation), `subtask_seconds` (subtask -> how long it was active, once it ended), `subtask_index`
-    (the active subtask; its count once all succeeded) and `is_success`.
+    (the active subtask; its count once all succeeded), `is_success` and `measures` (the task's named
+    quantities, e.g. ThrowToy's `landing_distance`; None until defined).
     A tip of the robot (`info["tipped"]`, `TipMonitor`) fails the running subtask (`tipped` in its
     conditions); with `fail_on_tip=False` it is only noted there (to study a motion that tips).
 
@@ -127,4 +128,5 @@ class TaskEnv(AstribotEnv):
             info["subtask_seconds"] = dict(self.tracker.seconds)
             info["subtask_index"] = self.tracker.active
             info["is_success"] = self.tracker.succeeded
+            info["measures"] = {name: measure(self.ctx) for name, measure in self.task.measures.items()}
         return info

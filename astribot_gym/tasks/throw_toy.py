@@ -23,6 +23,9 @@ Success Conditions (`info["conditions"]` reports each flag):
        (`landed_within`). Release and first contact are judged at every physics step, and the
        distance is taken at the step of the contact, not after the toy has slid or bounced on.
     Either fails if the robot tips (`tipped`) or the budget runs out (`timed_out`).
+
+Measures (`info["measures"]`): `landing_distance`, the throw's distance as judged (m; None until it
+lands).
 """
 
 from __future__ import annotations
@@ -186,4 +189,5 @@ TASK = TaskSpec(
     protocol=PAPER_RESULTS["ThrowToy"].protocol,
     episode_seconds=30.0,
     environment_state=(BodyPose(TOY),),
+    measures={"landing_distance": _landing.judged_distance},
 )
