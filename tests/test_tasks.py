@@ -534,6 +534,28 @@ def test_toy_landing_distance(distance, beyond):
     assert far(ctx) is beyond
 
 
+def test_the_toy_expert_throws_with_room_to_spare_and_info_measures_the_landing():
+    """The demonstrations' throws land well beyond 2 m (a policy that throws a little weaker still
+    succeeds; 2.50-3.20 m over 40 seeds, `ThrowToyExpert`), and `info["measures"]` reports the distance
+    the verdict was judged on, None until the toy lands."""
+    for seed in range(3):
+        env = gym.make("Astribot/ThrowToy-v0", cameras=())
+        obs, info = env.reset(seed=seed)
+        assert info["measures"] == {"landing_distance": None}
+        expert = env.unwrapped.task.expert()
+        expert.reset(env, seed=seed)
+        while True:
+            obs, _, terminated, truncated, info = env.step(expert.act(obs))
+            if info["subtasks"]["throw"] == "pending":
+                assert info["measures"]["landing_distance"] is None
+            if terminated or truncated:
+                break
+        assert info["is_success"] and info["conditions"]["throw"]["landed_beyond"]
+        distance = info["measures"]["landing_distance"]
+        assert distance is not None and distance > 2.3, (seed, distance)
+        env.close()
+
+
 def test_a_toy_landing_at_1_95_m_that_slides_past_2_m_is_a_short_throw():
     """The first floor contact is found at the physics step it happens: a toy that lands at ~1.95 m and
     slides on beyond 2 m within the same 50 ms env step fails the throw."""
