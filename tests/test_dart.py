@@ -1,5 +1,6 @@
 """DART demonstrations: the recorder perturbs the executed base and hands, labels the expert's correction,
-and the dataset keeps what was executed so an episode replays."""
+and the dataset keeps what was executed so an episode replays. Fumbled ones: a grasp missed on purpose,
+labelled with the grasp meant, then retried."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from astribot_gym.recording import EXECUTED, Perturbation, perturbed, record_epi
 from astribot_gym.tasks import get_task
 from astribot_gym.tasks.environment_state import state_names
 from astribot_gym.tasks.store_cat_food import CARRY_POSITION, StoreCatFoodExpert
+from astribot_gym.tasks.throw_toy import ThrowToyExpert
 
 
 def test_perturbation_is_smooth_gated_and_of_the_given_size():
@@ -195,3 +197,58 @@ def test_chunk_entries_moved_by_a_later_perturbation_are_found_from_the_columns(
     assert PerturbationMask(tiny_dataset, plain.features, chunk, tolerance).fraction == 0.0
     with pytest.raises(ValueError, match="executed_action"):
         PerturbationMask(root, {k: v for k, v in features.items() if k != EXECUTED}, chunk, tolerance)
+
+
+@pytest.fixture(scope="module")
+def fumbled_toy_record():
+    """One ThrowToy demonstration whose first grasp misses on purpose (`--fumble 1`), no cameras."""
+    return record_episode("ThrowToy", seed=2, cameras=(), fumble=1.0)
+
+
+def test_a_missed_grasp_is_labelled_with_the_grasp_meant_and_then_retried(fumbled_toy_record):
+    """The right hand goes down `MISS` beside the toy, one horizontal offset held through the grip and the
+    check lift, while the labels aim at the toy itself; the jaws close on nothing, open, and the second
+    grasp (labels and execution alike) picks the toy up and throws it."""
+    frames = fumbled_toy_record.frames
+    assert fumbled_toy_record.success
+    shifts = hand_shifts(frames)
+    picking = np.array([f["subtask_index"][0] == 0 for f in frames])
+    window = np.flatnonzero(picking & (np.linalg.norm(shifts["right"], axis=1) > 1e-6))
+    assert len(window) > 40 and np.all(np.diff(window) == 1)  # one block, from the approach to the check
+    np.testing.assert_allclose(np.linalg.norm(shifts["right"][window], axis=1), ThrowToyExpert.MISS, atol=1e-4)
+    np.testing.assert_allclose(shifts["right"][window, 2], 0.0, atol=1e-6)
+    assert np.abs(shifts["right"][window] - shifts["right"][window[0]]).max() < 1e-6  # held constant
+    assert np.abs(shifts["left"][picking]).max() < 1e-9
+    names = state_names(get_task("ThrowToy").environment_state)
+    toy = np.stack([f["observation.environment_state"][[names.index("toy_x"), names.index("toy_y")]]
+                    for f in frames])
+    labelled = np.stack([f["action.ee_abs"][cv.EE_ACTION_SLICES["ee_right"]][:2] for f in frames])
+    hand = np.stack([f["observation.state"][[cv.STATE_NAMES.index("ee_right_x"), cv.STATE_NAMES.index("ee_right_y")]]
+                     for f in frames])
+    closing = window[[f["action.ee_abs"][cv.EE_ACTION_SLICES["gripper"]][1] > 0.5 for f in
+                      (frames[i] for i in window)]]
+    assert len(closing) > 0
+    assert np.linalg.norm(labelled[closing] - toy[closing], axis=1).max() < 0.02  # the labels: at the toy
+    assert np.linalg.norm(hand[closing] - toy[closing], axis=1).min() > 0.05  # the hand: beside it
+    right_jaw = np.array([f["action.ee_abs"][cv.EE_ACTION_SLICES["gripper"]][1] for f in frames])
+    after = right_jaw[window[-1] + 1:]
+    assert after[0] < 0.5 < after.max()  # opened after the miss, closed again on the retry
+
+
+def test_only_an_expert_that_can_miss_on_purpose_takes_a_fumble():
+    with pytest.raises(ValueError, match="cannot miss a grasp"):
+        StoreCatFoodExpert(fumble=0.5)
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        ThrowToyExpert(fumble=1.5)
+
+
+def test_the_collector_names_a_fumble_it_cannot_record(capsys):
+    require("lerobot_policy_duocore")
+    from lerobot_policy_duocore.sim import collect
+
+    for argv, message in ((["--task", "StoreCatFood", "--fumble", "0.3"], "cannot miss a grasp"),
+                          (["--task", "ThrowToy", "--fumble", "-0.1"], "[0, 1]")):
+        with pytest.raises(SystemExit):
+            collect.parse_args(argv)
+        assert message in capsys.readouterr().err
+    assert collect.parse_args(["--task", "ThrowToy", "--fumble", "0.3"]).fumble == 0.3

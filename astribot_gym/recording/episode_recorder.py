@@ -9,7 +9,7 @@ import numpy as np
 
 from astribot_gym import conventions as cv
 from astribot_gym import pose_math as pm
-from astribot_gym.recording.perturbation import Perturbation, perturbed
+from astribot_gym.recording.perturbation import Perturbation, perturbed, shifted
 from astribot_gym.recording.schema import ACTION_COLUMNS, EXECUTED
 
 #: The hands' perturbation (`Perturbation`): knots every HAND_PERIOD s, faded in and out over HAND_RAMP s
@@ -80,6 +80,7 @@ def record_episode(
     noise: float = 1.0,
     dart: tuple[float, float, float] | None = None,
     dart_hands: tuple[float, float, float] | None = None,
+    fumble: float = 0.0,
 ) -> EpisodeRecord:
     """Roll out the expert of `task` from `seed` (EE mode, `ee_delta_ego`) and record each frame:
     the observation before the step (the task's environment state included), every representation of
@@ -87,13 +88,15 @@ def record_episode(
     perturbation of the executed base velocity, `dart_hands` those (x, y, z, base frame) of the velocity
     that shifts both hands' targets (`Perturbation`; defaults the expert's `DART_SIGMA`,
     `DART_HAND_SIGMA`); the action columns hold the expert's own commands, `executed_action` what was
-    executed."""
+    executed. Where the expert errs on purpose (`fumble`: the fraction of episodes whose first grasp it
+    misses, `Expert.label_offsets`), the action columns hold the goals it meant: those executed less the
+    offsets."""
     env = gym.make(f"Astribot/{task}-v0", cameras=cameras, image_size=image_size, action_mode="ee",
                    action_representation="ee_delta_ego", environment_state=True)
     u = env.unwrapped
     try:
         obs, info = env.reset(seed=seed)
-        expert = u.task.expert(noise=noise)
+        expert = u.task.expert(noise=noise, fumble=fumble)
         expert.reset(env, seed=seed)
         horizon = u.task.episode_seconds
         sigma = expert.DART_SIGMA if dart is None else dart
@@ -116,8 +119,12 @@ def record_episode(
                 action, before, u.controller.representation,
                 base_velocity=None if base_noise is None else base_noise(expert.perturbable),
                 hand_velocity=None if hand_noise is None else hand_noise(expert.hands_perturbable))
+            offsets = expert.label_offsets
+            if offsets:
+                label = shifted(action, before, u.controller.representation, {a: -o for a, o in offsets.items()})
+            else:
+                label = None if base_noise is None and hand_noise is None else action
             obs, _, terminated, truncated, info = env.step(executed)
-            label = None if base_noise is None and hand_noise is None else action
             frame.update(actions_of_step(u, before, label=label))
             record.frames.append(frame)
             if terminated or truncated:

@@ -6,6 +6,10 @@ demonstrations visit states off the expert's path, each labelled with the expert
 Two signals of this kind: the base velocity's (vx, vy, wz) and the hands' (a base-frame velocity x, y, z
 by which both hands' targets are shifted together, so a held object is moved, not pulled apart).
 
+The converse, a deliberate error (`Expert.label_offsets`): the expert executes a goal off by an offset and
+the frame is labelled with the goal less that offset, the one it meant (a grasp missed on purpose, so
+that the demonstrations show a miss and its retry while no label aims beside the object).
+
 - n(t): per axis, a C2 random signal: the cubic spline (scipy) through i.i.d. N(0, sigma^2) knots every
   `period` seconds. Its rate of change stays of the order of 6 sigma / period^2 (0.24 m/s^2 for sigma
   0.04 m/s and a 1 s period).
@@ -65,9 +69,20 @@ def perturbed(
     if base_velocity is not None:
         executed[cv.EE_ACTION_SLICES["base"]] += base_velocity
     if hand_velocity is not None:
-        for arm in cv.ARMS:
-            block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
-            goal = pm.apply(targets[arm], executed[block], representation)
-            goal[:3] += np.asarray(hand_velocity) * cv.CONTROL_DT
-            executed[block] = pm.delta(targets[arm], goal, representation)
+        step = np.asarray(hand_velocity) * cv.CONTROL_DT
+        executed = shifted(executed, targets, representation, {arm: step for arm in cv.ARMS})
     return executed
+
+
+def shifted(
+    action: np.ndarray, targets: Mapping[str, np.ndarray], representation: str, shifts: Mapping[str, np.ndarray],
+) -> np.ndarray:
+    """`action` (a copy) whose arm `arm` moves from `targets[arm]` (base frame) to the goal it commands
+    translated by `shifts[arm]` (m, base frame); arms without a shift are left as they are."""
+    out = np.array(action, dtype=np.float64)
+    for arm, shift in shifts.items():
+        block = cv.EE_ACTION_SLICES[f"ee_{arm}"]
+        goal = pm.apply(targets[arm], out[block], representation)
+        goal[:3] += shift
+        out[block] = pm.delta(targets[arm], goal, representation)
+    return out

@@ -20,14 +20,22 @@ class Expert(abc.ABC):
     `DART_SIGMA`: the standard deviation (vx, vy, wz; m/s, rad/s) of the perturbation the recorder adds
     to the executed base velocity while `perturbable`; `DART_HAND_SIGMA`: that (x, y, z; m/s, base frame)
     of the velocity by which it shifts both hands' targets while `hands_perturbable`
-    (`astribot_gym.recording.Perturbation`); zero: none.
+    (`astribot_gym.recording.Perturbation`); zero: none. `fumble`: the fraction of episodes in which an
+    expert that can (`FUMBLES`) misses its first grasp on purpose and then grasps again, the frames
+    labelled with the grasp it meant (`label_offsets`).
     """
 
     DART_SIGMA: tuple[float, float, float] = (0.0, 0.0, 0.0)
     DART_HAND_SIGMA: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    FUMBLES: bool = False
 
-    def __init__(self, noise: float = 1.0):
+    def __init__(self, noise: float = 1.0, fumble: float = 0.0):
+        if not 0.0 <= fumble <= 1.0:
+            raise ValueError(f"fumble is a fraction of episodes in [0, 1], got {fumble}")
+        if fumble and not self.FUMBLES:
+            raise ValueError(f"{type(self).__name__} cannot miss a grasp on purpose (fumble must be 0)")
         self.noise = noise
+        self.fumble = fumble
         self._plan: Iterator[np.ndarray] | None = None
         self.skills: Skills | None = None
 
@@ -55,6 +63,13 @@ class Expert(abc.ABC):
         """Whether the recorder may perturb the hands after the last action (`Skills.hands_perturbable`)."""
         assert self.skills is not None, "call reset(env) first"
         return self.skills.hands_perturbable
+
+    @property
+    def label_offsets(self) -> dict[str, np.ndarray]:
+        """arm -> how far (m, base frame) the goal of the last action lies from the one the expert means
+        (`Skills.label_offsets`): the recorder labels the frame with the meant goal. Empty: none."""
+        assert self.skills is not None, "call reset(env) first"
+        return dict(self.skills.label_offsets)
 
     @abc.abstractmethod
     def plan(self, skills: Skills) -> Iterator[np.ndarray]:

@@ -63,6 +63,9 @@ class Skills:
         self.steady = False
         #: Whether the last action came from a `move` whose targets are still more than REACH_MARGIN away.
         self.reaching = False
+        #: Set by a plan that errs on purpose: arm -> the offset (m, base frame) by which the goals it
+        #: executes differ from those it means (`Expert.label_offsets`); empty: none.
+        self.label_offsets: dict[str, np.ndarray] = {}
 
     @property
     def base_feedback(self) -> bool:

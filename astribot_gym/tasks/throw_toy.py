@@ -113,7 +113,15 @@ class ThrowToyExpert(Expert):
     """Right hand: top-down grasp of the toy from a bent-over posture, lift, then a spin throw.
 
     Diversity (times the noise level): grasp point within 1 cm, wind-up angle within 0.05 rad, release
-    angle within 0.05 rad."""
+    angle within 0.05 rad.
+
+    A grasp is checked 15 cm up: a hand that closed on nothing opens and grasps again where the toy now
+    lies (up to `ATTEMPTS` grasps). With `fumble` (`astribot-collect --fumble`), that fraction of
+    episodes goes down `MISS` m beside the toy first, in a random horizontal direction, the frames
+    labelled with the grasp meant (`label_offsets`): demonstrations of that retry."""
+
+    FUMBLES = True
+    ATTEMPTS, MISS = 3, 0.07
 
     #: The throw's last `FINAL_SPAN` rad of waist turn before the release angle: the hands rise by `LIFT`
     #: (m) and swing `WHIP` rad ahead of the waist (the arms adding their own speed to the base's and the
@@ -124,17 +132,29 @@ class ThrowToyExpert(Expert):
     LIFT, FINAL_SPAN, WHIP, RELEASE_LEAD = 0.3, 0.5, 0.4, 0.12
 
     def plan(self, s: Skills) -> Iterator[np.ndarray]:
-        p_toy, r_toy = s.ctx.pose_in_base(TOY)
-        s.look_at(p_toy)
-        long_axis = r_toy[:, 0]
-        jaw = s.facing("right", np.cross([0.0, 0.0, 1.0], long_axis))
+        fumble = self.fumble > 0 and s.rng.uniform() < self.fumble
         down = np.array([0.0, 0.0, -1.0])
         floor = -s.env.model.body("base").pos[2]
-        grasp = p_toy + np.array([s.jitter(0.01), s.jitter(0.01), 0.0])
-        grasp[2] = floor + 0.035
-        yield from s.move({"right": gripper_pose(grasp + [0, 0, 0.15], down, jaw)}, speed=0.6, timeout=5.0)
-        yield from s.move({"right": gripper_pose(grasp, down, jaw)}, speed=0.25, settle=(0.005, 0.05))
-        yield from s.grip({"right": 1.0}, seconds=0.35)
+        for attempt in range(self.ATTEMPTS):
+            p_toy, r_toy = s.ctx.pose_in_base(TOY)
+            s.look_at(p_toy)
+            jaw = s.facing("right", np.cross([0.0, 0.0, 1.0], r_toy[:, 0]))
+            grasp = p_toy + np.array([s.jitter(0.01), s.jitter(0.01), 0.0])
+            grasp[2] = floor + 0.035
+            if fumble and attempt == 0:
+                heading = s.rng.uniform(0.0, 2.0 * np.pi)
+                miss = self.MISS * np.array([np.cos(heading), np.sin(heading), 0.0])
+                s.label_offsets = {"right": miss}
+                grasp = grasp + miss
+            yield from s.move({"right": gripper_pose(grasp + [0, 0, 0.15], down, jaw)}, speed=0.6, timeout=5.0)
+            yield from s.move({"right": gripper_pose(grasp, down, jaw)}, speed=0.25, settle=(0.005, 0.05))
+            yield from s.grip({"right": 1.0}, seconds=0.35)
+            yield from s.move({"right": gripper_pose(grasp + [0, 0, 0.15], down, jaw)}, speed=0.5, settle=None,
+                              timeout=1.0)
+            s.label_offsets = {}
+            if P.Grasped(TOY, ("right",))(s.ctx):
+                break
+            yield from s.grip({"right": 0.0}, seconds=0.35)
         yield from s.move({"right": gripper_pose(grasp + [0, 0, 0.45], down, jaw)}, speed=0.5, settle=None, timeout=2.0)
         yield from self.spin_throw(s)
 

@@ -11,7 +11,8 @@ it, 0 disables it). DART: while the expert's base command is a feedback law, the
 is perturbed by a smooth random signal (--dart, default the task expert's `DART_SIGMA`), and while its hands
 head for a goal, both hands' targets are shifted by another (--dart-hands, default `DART_HAND_SIGMA`); the
 frames are labelled with the expert's own command, so the demonstrations show it correcting from off its
-path.
+path. --fumble P: in that fraction of episodes an expert that can (ThrowToy's) misses its first grasp on
+purpose, labelled with the grasp it meant, and grasps again: demonstrations of a retry.
 """
 
 from __future__ import annotations
@@ -55,6 +56,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--dart-hands", type=float, nargs=3, default=None, metavar=("VX", "VY", "VZ"),
                         help="std of the base-frame velocity that shifts both hands' targets (m/s; 0 0 0 "
                              "disables it; default: the task expert's DART_HAND_SIGMA)")
+    parser.add_argument("--fumble", type=float, default=0.0, metavar="P",
+                        help="fraction of episodes whose first grasp the expert misses on purpose and retries "
+                             "(experts that can: " + ", ".join(n for n in sorted(TASKS) if get_task(n).expert.FUMBLES)
+                             + ")")
     parser.add_argument("--resume", action="store_true", help="add to an existing dataset up to --episodes")
     parser.add_argument("--keep-failures", action="store_true", help="keep unsuccessful episodes too")
     args = parser.parse_args(argv)
@@ -69,6 +74,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     for flag, sigma in (("--dart", args.dart), ("--dart-hands", args.dart_hands)):
         if sigma is not None and not all(math.isfinite(x) and x >= 0 for x in sigma):
             parser.error(f"{flag} takes three finite non-negative standard deviations, got {sigma}")
+    if not 0.0 <= args.fumble <= 1.0:
+        parser.error(f"--fumble is a fraction of episodes in [0, 1], got {args.fumble}")
+    if args.fumble and not get_task(args.task).expert.FUMBLES:
+        parser.error(f"--fumble: {args.task}'s expert cannot miss a grasp on purpose")
     try:
         check_collection_seeds(args.seed, args.episodes)
     except ValueError as error:
@@ -98,7 +107,7 @@ def collect(args: argparse.Namespace) -> dict[str, int]:
             while len(pending) < min(2 * args.workers, args.episodes - done - kept):
                 check_collection_seeds(next_seed, 1)  # (failed episodes use up seeds too)
                 pending.append(pool.submit(record_episode, args.task, next_seed, size, noise=args.noise,
-                                           dart=args.dart, dart_hands=args.dart_hands))
+                                           dart=args.dart, dart_hands=args.dart_hands, fumble=args.fumble))
                 next_seed += 1
             record = pending.popleft().result()
             if record.success or args.keep_failures:
