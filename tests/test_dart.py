@@ -207,15 +207,17 @@ def fumbled_toy_record():
 
 def test_a_missed_grasp_is_labelled_with_the_grasp_meant_and_then_retried(fumbled_toy_record):
     """The right hand goes down `MISS` beside the toy, one horizontal offset held through the grip and the
-    check lift, while the labels aim at the toy itself; the jaws close on nothing, open, and the second
-    grasp (labels and execution alike) picks the toy up and throws it."""
+    check lift, while the labels aim at the toy itself; no finger touches the toy (it stays where it lay),
+    the jaws close on nothing, open, and the second grasp (labels and execution alike) picks the toy up
+    and throws it."""
     frames = fumbled_toy_record.frames
     assert fumbled_toy_record.success
     shifts = hand_shifts(frames)
     picking = np.array([f["subtask_index"][0] == 0 for f in frames])
     window = np.flatnonzero(picking & (np.linalg.norm(shifts["right"], axis=1) > 1e-6))
     assert len(window) > 40 and np.all(np.diff(window) == 1)  # one block, from the approach to the check
-    np.testing.assert_allclose(np.linalg.norm(shifts["right"][window], axis=1), ThrowToyExpert.MISS, atol=1e-4)
+    miss = np.linalg.norm(shifts["right"][window], axis=1)
+    assert any(np.allclose(miss, d, atol=1e-4) for d in ThrowToyExpert.MISS.values())
     np.testing.assert_allclose(shifts["right"][window, 2], 0.0, atol=1e-6)
     assert np.abs(shifts["right"][window] - shifts["right"][window[0]]).max() < 1e-6  # held constant
     assert np.abs(shifts["left"][picking]).max() < 1e-9
@@ -230,6 +232,7 @@ def test_a_missed_grasp_is_labelled_with_the_grasp_meant_and_then_retried(fumble
     assert len(closing) > 0
     assert np.linalg.norm(labelled[closing] - toy[closing], axis=1).max() < 0.02  # the labels: at the toy
     assert np.linalg.norm(hand[closing] - toy[closing], axis=1).min() > 0.05  # the hand: beside it
+    assert np.linalg.norm(toy[window] - toy[0], axis=1).max() < 0.002  # and never on it
     right_jaw = np.array([f["action.ee_abs"][cv.EE_ACTION_SLICES["gripper"]][1] for f in frames])
     after = right_jaw[window[-1] + 1:]
     assert after[0] < 0.5 < after.max()  # opened after the miss, closed again on the retry

@@ -117,11 +117,16 @@ class ThrowToyExpert(Expert):
 
     A grasp is checked 15 cm up: a hand that closed on nothing opens and grasps again where the toy now
     lies (up to `ATTEMPTS` grasps). With `fumble` (`astribot-collect --fumble`), that fraction of
-    episodes goes down `MISS` m beside the toy first, in a random horizontal direction, the frames
-    labelled with the grasp meant (`label_offsets`): demonstrations of that retry."""
+    episodes goes down beside the toy first, off one of its four sides (`MISS` m along its long axis,
+    beyond its end, or across it, beyond the open jaws' reach), so that no finger lands on it (one
+    that did pressed the toy into the floor and tipped the robot), the frames labelled with the grasp
+    meant (`label_offsets`): demonstrations of that retry."""
 
     FUMBLES = True
-    ATTEMPTS, MISS = 3, 0.07
+    #: The toy is 10 x 4 x 4 cm; the open fingers are 1.3 cm half-wide and reach 6.75 cm out from the grasp
+    #: point along the jaw axis, so 8.5 cm off the toy's end or 11 cm across it they clear it by 2.2 cm,
+    #: less the grasp point's 1 cm jitter.
+    ATTEMPTS, MISS = 3, {"along": 0.085, "across": 0.11}
 
     #: The throw's last `FINAL_SPAN` rad of waist turn before the release angle: the hands rise by `LIFT`
     #: (m) and swing `WHIP` rad ahead of the waist (the arms adding their own speed to the base's and the
@@ -142,8 +147,10 @@ class ThrowToyExpert(Expert):
             grasp = p_toy + np.array([s.jitter(0.01), s.jitter(0.01), 0.0])
             grasp[2] = floor + 0.035
             if fumble and attempt == 0:
-                heading = s.rng.uniform(0.0, 2.0 * np.pi)
-                miss = self.MISS * np.array([np.cos(heading), np.sin(heading), 0.0])
+                along = np.array([r_toy[0, 0], r_toy[1, 0], 0.0]) / np.linalg.norm(r_toy[:2, 0])
+                side = ("along", "across")[s.rng.integers(2)]
+                axis = along if side == "along" else np.cross([0.0, 0.0, 1.0], along)
+                miss = s.rng.choice([-1.0, 1.0]) * self.MISS[side] * axis
                 s.label_offsets = {"right": miss}
                 grasp = grasp + miss
             yield from s.move({"right": gripper_pose(grasp + [0, 0, 0.15], down, jaw)}, speed=0.6, timeout=5.0)
