@@ -15,6 +15,7 @@ from astribot_gym.tasks import TASKS, get_task
 from astribot_gym.tasks import predicates as P
 from astribot_gym.tasks.spec import Subtask
 from astribot_gym.tasks.task_env import TaskEnv
+from astribot_gym.tip_monitor import TIP_LIFT
 
 gym.register_envs(astribot_gym)
 TASK_NAMES = sorted(TASKS)
@@ -536,23 +537,27 @@ def test_toy_landing_distance(distance, beyond):
 
 def test_the_toy_expert_throws_with_room_to_spare_and_info_measures_the_landing():
     """The demonstrations' throws land well beyond 2 m (a policy that throws a little weaker still
-    succeeds; 2.50-3.20 m over 40 seeds, `ThrowToyExpert`), and `info["measures"]` reports the distance
-    the verdict was judged on, None until the toy lands."""
+    succeeds; 2.22-2.96 m over 60 seeds, `ThrowToyExpert`) without lifting a wheel by half the tip
+    threshold, and `info["measures"]` reports the distance the verdict was judged on, None until the toy
+    lands."""
     for seed in range(3):
         env = gym.make("Astribot/ThrowToy-v0", cameras=())
         obs, info = env.reset(seed=seed)
         assert info["measures"] == {"landing_distance": None}
         expert = env.unwrapped.task.expert()
         expert.reset(env, seed=seed)
+        wheel_lift = 0.0
         while True:
             obs, _, terminated, truncated, info = env.step(expert.act(obs))
+            wheel_lift = max(wheel_lift, info["wheel_lift"])
             if info["subtasks"]["throw"] == "pending":
                 assert info["measures"]["landing_distance"] is None
             if terminated or truncated:
                 break
         assert info["is_success"] and info["conditions"]["throw"]["landed_beyond"]
         distance = info["measures"]["landing_distance"]
-        assert distance is not None and distance > 2.3, (seed, distance)
+        assert distance is not None and distance > 2.2, (seed, distance)
+        assert wheel_lift < 0.5 * TIP_LIFT, (seed, wheel_lift)
         env.close()
 
 

@@ -131,10 +131,12 @@ class ThrowToyExpert(Expert):
     #: The throw's last `FINAL_SPAN` rad of waist turn before the release angle: the hands rise by `LIFT`
     #: (m) and swing `WHIP` rad ahead of the waist (the arms adding their own speed to the base's and the
     #: waist's, which turn at their limits), and the gripper opens `RELEASE_LEAD` rad early, so that the
-    #: jaws have let go at the peak speed rather than after it. Measured (40 seeds: evaluation seeds
-    #: 1000000-1000019, demonstration seeds 0-19), the toy lands 2.50-3.2 m away, 2.92 m on average; with
-    #: no whip and no lead (the expert until 2026-12-25) 2.07-2.44 m, 2.19 m: 7 cm from the 2 m goal.
-    LIFT, FINAL_SPAN, WHIP, RELEASE_LEAD = 0.3, 0.5, 0.4, 0.12
+    #: jaws have let go at the peak speed rather than after it. Measured on seeds 0-59 (`--fumble 0.5`):
+    #: all 60 succeed, the toy lands 2.22-2.96 m away (2.73 on average), the wheels lift at most 0.47 cm
+    #: (0.11 in the median episode). With no whip and no lead (the expert until 2026-12-25) it landed
+    #: 2.07-2.44 m away, 7 cm from the 2 m goal; with a whip of 0.4 rad 2.50-3.2 m, but the wheels lifted
+    #: 0.67 cm in the median episode and 3 of 77 episodes tipped (over 1 cm).
+    LIFT, FINAL_SPAN, WHIP, RELEASE_LEAD = 0.3, 0.5, 0.2, 0.12
 
     def plan(self, s: Skills) -> Iterator[np.ndarray]:
         fumble = self.fumble > 0 and s.rng.uniform() < self.fumble

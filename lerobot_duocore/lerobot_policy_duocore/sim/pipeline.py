@@ -3,7 +3,8 @@
     astribot-pipeline --task ThrowToy --preset state [--episodes 74] [--steps 3000] [--time-budget 30]
 
 Stages, each resumable (a rerun continues where the last one stopped):
-1. **collect** the paper's number of demonstrations (or `--episodes`) with `astribot-collect` into
+1. **collect** the paper's number of demonstrations (or `--episodes`) with `astribot-collect` (with the
+   task's `TASK_COLLECT_ARGS`, then `--collect-arg`) into
    OUT/<task>/dataset_<res>px (MP4 videos) or, for the `cpu` preset, dataset_<res>px_png (PNG images,
    which the loader decodes at a fraction of a video's cost), reusing a dataset that already has them
    (and adding to one that has fewer; one that has more is trained on its first `--episodes`). The
@@ -74,6 +75,11 @@ TASK_TRAIN_ARGS: dict[tuple[str, str], tuple[str, ...]] = {
                                 "--policy.input_range_floor=0.2", "--policy.input_noise=0.03"),
 }
 
+#: What a task's collection adds to `astribot-collect`'s defaults (before `--collect-arg`, which overrides
+#: them). ThrowToy: half the demonstrations miss the first grasp on purpose and retry it (`--fumble`):
+#: the `state` preset's 15/20 against 11/20 without (runs state_f1 and state_v4, the README).
+TASK_COLLECT_ARGS: dict[str, tuple[str, ...]] = {"ThrowToy": ("--fumble", "0.5")}
+
 _LOG_LINE = re.compile(r"step:(\d+(?:\.\d+)?[KMB]?) .*?loss:([0-9.eE+-]+)")
 _PROGRESS = re.compile(r"\| (\d+)/\d+ \[")
 
@@ -97,6 +103,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--out", type=Path, default=Path("outputs/pipeline"))
     parser.add_argument("--name", default=None,
                         help="run folder under OUT/<task>/ (default: the preset; the dataset is shared)")
+    parser.add_argument("--collect-arg", action="append", default=[], metavar="ARG",
+                        help="extra astribot-collect argument, e.g. --collect-arg=--fumble=0")
     parser.add_argument("--train-arg", action="append", default=[], metavar="ARG",
                         help="extra lerobot-train argument, e.g. --train-arg=--policy.optimizer_lr=3e-4")
     args = parser.parse_args(argv)
@@ -126,7 +134,7 @@ def collect_stage(args: argparse.Namespace, root: Path) -> dict[str, Any]:
         collect.main(["--task", args.task, "--episodes", str(args.episodes), "--root", str(root), "--resolution",
                       str(preset.resolution), "--video" if preset.use_videos else "--images",
                       "--workers", str(args.workers), "--repo-id", f"astribot/{args.task}",
-                      *(["--resume"] if have else [])])
+                      *(["--resume"] if have else []), *TASK_COLLECT_ARGS.get(args.task, ()), *args.collect_arg])
     else:
         print(f"[collect] {root}: {have} demonstrations, reused", flush=True)
     info = json.loads((root / "meta" / "info.json").read_text())
