@@ -537,7 +537,7 @@ def test_toy_landing_distance(distance, beyond):
 
 def test_the_toy_expert_throws_with_room_to_spare_and_info_measures_the_landing():
     """The demonstrations' throws land well beyond 2 m (a policy that throws a little weaker still
-    succeeds; 2.22-2.96 m over 60 seeds, `ThrowToyExpert`) without lifting a wheel by half the tip
+    succeeds; 2.23-2.96 m over 30 seeds, `ThrowToyExpert`) without lifting a wheel by half the tip
     threshold, and `info["measures"]` reports the distance the verdict was judged on, None until the toy
     lands."""
     for seed in range(3):

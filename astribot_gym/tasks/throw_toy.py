@@ -131,11 +131,13 @@ class ThrowToyExpert(Expert):
     #: The throw's last `FINAL_SPAN` rad of waist turn before the release angle: the hands rise by `LIFT`
     #: (m) and swing `WHIP` rad ahead of the waist (the arms adding their own speed to the base's and the
     #: waist's, which turn at their limits), and the gripper opens `RELEASE_LEAD` rad early, so that the
-    #: jaws have let go at the peak speed rather than after it. Measured on seeds 0-59 (`--fumble 0.5`):
-    #: all 60 succeed, the toy lands 2.22-2.96 m away (2.73 on average), the wheels lift at most 0.47 cm
-    #: (0.11 in the median episode). With no whip and no lead (the expert until 2026-12-25) it landed
-    #: 2.07-2.44 m away, 7 cm from the 2 m goal; with a whip of 0.4 rad 2.50-3.2 m, but the wheels lifted
-    #: 0.67 cm in the median episode and 3 of 77 episodes tipped (over 1 cm).
+    #: jaws have let go at the peak speed rather than after it. After the release the hands come down
+    #: again over the next `FINAL_SPAN` rad (held up while the base still spins, a demonstration's own
+    #: chunks executed through RTG tipped the robot). Measured on seeds 0-29 (`--fumble 0.5`): all 30
+    #: succeed, the toy lands 2.23-2.96 m away (2.77 on average), the wheels lift at most 0.47 cm. With
+    #: no whip and no lead (the expert until 2026-12-25) it landed 2.07-2.44 m away, 7 cm from the 2 m
+    #: goal; with a whip of 0.4 rad 2.50-3.2 m, but the wheels lifted 0.67 cm in the median episode and
+    #: 3 of 77 episodes tipped (over 1 cm).
     LIFT, FINAL_SPAN, WHIP, RELEASE_LEAD = 0.3, 0.5, 0.2, 0.12
 
     def plan(self, s: Skills) -> Iterator[np.ndarray]:
@@ -202,7 +204,8 @@ class ThrowToyExpert(Expert):
             if theta >= release - self.RELEASE_LEAD:
                 s.grippers[1] = 0.0
             final = np.clip((theta - (release - self.FINAL_SPAN)) / self.FINAL_SPAN, 0.0, 1.0)
-            yield s.action(hands(theta + self.WHIP * final, self.LIFT * final), np.array([0.0, 0.0, 0.0, step]))
+            rise = final if theta < release else max(0.0, 1.0 - (theta - release) / self.FINAL_SPAN)
+            yield s.action(hands(theta + self.WHIP * final, self.LIFT * rise), np.array([0.0, 0.0, 0.0, step]))
         # bring the hand in, then let the base spin down gently (a hard stop with the arm out tips the robot)
         yield from s.move({"right": gripper_pose([0.35, -0.35, 0.9], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])},
                           speed=0.6, settle=None, timeout=1.0)
