@@ -28,7 +28,9 @@ def test_a_checkpoint_runs_through_rtg_with_an_injected_latency_repeatably(check
     first = cli.run(cli.parse_args([*args, "--out", str(tmp_path / "a"), "--videos", "1"]))
     (episode,) = first["episodes"]
     assert first["agent"]["execution"] == "rtg" and first["agent"]["latency"] == 0.1
-    assert episode["extra"]["chunks"] > 10 and episode["extra"]["latency_mean"] == pytest.approx(0.1, abs=0.005)
+    # an untrained policy: its noise may tip the robot within a second or two (1.3 s on the demonstrations
+    # of 2026-12-25), so only more than the first chunk must have flowed through RTG at the injected latency
+    assert episode["extra"]["chunks"] > 1 and episode["extra"]["latency_mean"] == pytest.approx(0.1, abs=0.005)
     assert episode["subtasks"]["pick_up"] in ("success", "failed") and episode["failure_reason"]
     assert (tmp_path / "a" / "videos" / f"ThrowToy_{episode['seed']}.mp4").stat().st_size > 0
     again = cli.run(cli.parse_args([*args, "--out", str(tmp_path / "b")]))
