@@ -30,10 +30,7 @@ class Expert(abc.ABC):
     FUMBLES: bool = False
 
     def __init__(self, noise: float = 1.0, fumble: float = 0.0):
-        if not 0.0 <= fumble <= 1.0:
-            raise ValueError(f"fumble is a fraction of episodes in [0, 1], got {fumble}")
-        if fumble and not self.FUMBLES:
-            raise ValueError(f"{type(self).__name__} cannot miss a grasp on purpose (fumble must be 0)")
+        self.check_fumble(fumble)
         self.noise = noise
         self.fumble = fumble
         self._plan: Iterator[np.ndarray] | None = None
@@ -63,6 +60,14 @@ class Expert(abc.ABC):
         """Whether the recorder may perturb the hands after the last action (`Skills.hands_perturbable`)."""
         assert self.skills is not None, "call reset(env) first"
         return self.skills.hands_perturbable
+
+    @classmethod
+    def check_fumble(cls, fumble: float) -> None:
+        """Raise ValueError unless `fumble` is a fraction in [0, 1] that this expert can record."""
+        if not 0.0 <= fumble <= 1.0:
+            raise ValueError(f"fumble is a fraction of episodes in [0, 1], got {fumble}")
+        if fumble and not cls.FUMBLES:
+            raise ValueError(f"{cls.__name__} cannot miss a grasp on purpose (fumble must be 0)")
 
     @property
     def label_offsets(self) -> dict[str, np.ndarray]:

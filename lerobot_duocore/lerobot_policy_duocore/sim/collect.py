@@ -74,10 +74,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     for flag, sigma in (("--dart", args.dart), ("--dart-hands", args.dart_hands)):
         if sigma is not None and not all(math.isfinite(x) and x >= 0 for x in sigma):
             parser.error(f"{flag} takes three finite non-negative standard deviations, got {sigma}")
-    if not 0.0 <= args.fumble <= 1.0:
-        parser.error(f"--fumble is a fraction of episodes in [0, 1], got {args.fumble}")
-    if args.fumble and not get_task(args.task).expert.FUMBLES:
-        parser.error(f"--fumble: {args.task}'s expert cannot miss a grasp on purpose")
+    try:
+        get_task(args.task).expert.check_fumble(args.fumble)
+    except ValueError as error:
+        parser.error(f"--fumble: {error}")
     try:
         check_collection_seeds(args.seed, args.episodes)
     except ValueError as error:
