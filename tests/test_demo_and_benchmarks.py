@@ -153,5 +153,8 @@ def test_runner_replay_reproduces_a_demonstration_through_the_async_runner(tiny_
                           str(tiny_dataset), "--episodes", "1", "--latency", "0.1", "--output", str(out)],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr[-1000:]
-    result = json.loads(out.read_text())
+    (result,) = json.loads(out.read_text()).values()
     assert result["task"] == "ThrowToy" and result["latency"]["0.1"]["success"] == 1, result
+    # the throw's landing, through the runner and stepped directly, both past the 2 m goal
+    (trial,) = result["latency"]["0.1"]["trials"]
+    assert trial["measures"]["landing_distance"] > 2.0 and trial["direct_measures"]["landing_distance"] > 2.0, trial

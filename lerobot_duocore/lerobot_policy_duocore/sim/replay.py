@@ -91,9 +91,10 @@ def replay_episode(
     task: str, seed: int, actions: np.ndarray, representation: str, executed: np.ndarray | None = None,
 ) -> dict:
     """Execute `actions` (`representation`) from the initial state of `seed`, then hold still until the
-    task ends (at most `SETTLE_SECONDS`); record commanded and measured joint positions. `executed` (the
-    `executed_action` column, `ee_delta_ego`) replaces what the recorder perturbed: the base velocity of
-    joint actions; in the EE modes the whole action, its arm blocks re-expressed from the reset targets."""
+    task ends (at most `SETTLE_SECONDS`); record commanded and measured joint positions, and the task's
+    measures at the end. `executed` (the `executed_action` column, `ee_delta_ego`) replaces what the
+    recorder perturbed: the base velocity of joint actions; in the EE modes the whole action, its arm
+    blocks re-expressed from the reset targets."""
     mode = "joint" if representation == "joint" else "ee"
     kwargs = {} if mode == "joint" else {"action_representation": representation}
     env = gym.make(f"Astribot/{task}-v0", cameras=(), action_mode=mode, **kwargs)
@@ -116,6 +117,7 @@ def replay_episode(
             break
     env.close()
     return {"success": bool(info.get("is_success", False)), "subtasks": info.get("subtasks", {}),
+            "measures": dict(info.get("measures", {})),
             "commanded": np.array(commanded), "measured": np.array(measured)}
 
 
