@@ -267,6 +267,7 @@ def test_a_tasks_training_arguments_reach_lerobot_train_and_a_train_arg_override
     toy = policy(["--task", "ThrowToy"])
     assert toy.object_offsets == [] and toy.base_loss_weight == 1.0 and toy.input_noise == 0.0
     assert not policy(["--task", "StoreCatFood", "--preset", "cpu"]).object_offsets
+    assert policy(["--task", "ThrowToy", "--preset", "cpu"]).input_noise == 0.05
 
 
 def test_duocore_trains_under_ddp_with_two_accelerate_processes(tiny_dataset, tmp_path):

@@ -73,6 +73,10 @@ TASK_TRAIN_ARGS: dict[tuple[str, str], tuple[str, ...]] = {
     # down, state_v40); what each changed: the README's results table (runs state_v12 to state_v40)
     ("StoreCatFood", "state"): ("--policy.object_offsets=[cat_food]", "--policy.base_loss_weight=10",
                                 "--policy.input_range_floor=0.2", "--policy.input_noise=0.03"),
+    # run cpu_v7's (13/20 and 15/20 on the next 20 seeds, pick up 16/20 and 17/20; cpu_v6 without it, on
+    # the demonstrations before the hands came down after the release and for 6500 steps: 5/20, pick up
+    # 10/20): noise on the robot state makes the image policy find the toy in its images
+    ("ThrowToy", "cpu"): ("--policy.input_noise=0.05",),
 }
 
 #: What a task's collection adds to `astribot-collect`'s defaults (before `--collect-arg`, which overrides
