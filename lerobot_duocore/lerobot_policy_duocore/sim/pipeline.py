@@ -75,7 +75,8 @@ TASK_TRAIN_ARGS: dict[tuple[str, str], tuple[str, ...]] = {
                                 "--policy.input_range_floor=0.2", "--policy.input_noise=0.03"),
     # run cpu_v7's (13/20 and 15/20 on the next 20 seeds, pick up 16/20 and 17/20; cpu_v6 without it, on
     # the demonstrations before the hands came down after the release and for 6500 steps: 5/20, pick up
-    # 10/20): noise on the robot state makes the image policy find the toy in its images
+    # 10/20): noise on the robot state, so that the images must say where the toy is (not yet isolated
+    # from cpu_v7's newer demonstrations and longer schedule)
     ("ThrowToy", "cpu"): ("--policy.input_noise=0.05",),
 }
 
