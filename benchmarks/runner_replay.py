@@ -64,7 +64,7 @@ def main() -> None:
     if any(episodes[e]["executed"] is None for e in chosen):
         raise SystemExit(f"{args.root} predates the executed_action column; "
                          "re-record it with astribot-collect")
-    limits = [args.ee_speed if limit == EE_POSITION_SPEED else limit for limit in default_velocity_limits("ee_abs")]
+    limits = default_velocity_limits("ee_abs", ee_position_speed=args.ee_speed)
     direct = [replay.replay_episode(task, episodes[e]["seed"], episodes[e]["actions"], "ee_abs",
                                     executed=episodes[e]["executed"])["measures"]
               for e in tqdm(chosen, desc=f"{task} stepped directly")]

@@ -219,3 +219,15 @@ def test_blending_space_round_trip(representation):
     previous = np.vstack([space.initial(blended, start), blended[:-1]])
     back = np.stack([space.from_blend(a, b) for a, b in zip(previous, blended, strict=True)])
     np.testing.assert_allclose(back, chunk, atol=1e-9)
+
+
+def test_the_hands_speed_limit_changes_only_the_hand_position_limits():
+    """`ee_position_speed` bounds the six hand position axes and leaves torso, head and gripper limits
+    (2 rad/s for some, the default hand speed too) as they are."""
+    from lerobot_policy_duocore.rtg.action_space import default_velocity_limits
+
+    default = np.array(default_velocity_limits("ee_abs"))
+    fast = np.array(default_velocity_limits("ee_abs", ee_position_speed=10.0))
+    names = np.array(cv.EE_ACTION_NAMES)
+    hands = np.array([n.startswith("ee_") and n[-2:] in ("_x", "_y", "_z") for n in names])
+    assert (fast[hands] == 10.0).all() and (fast[~hands] == default[~hands]).all(), names[fast != default]

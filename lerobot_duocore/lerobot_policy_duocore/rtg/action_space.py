@@ -46,9 +46,10 @@ EE_POSITION_SPEED = 2.0
 EE_ROTATION_RATE = 6.0
 
 
-def default_velocity_limits(representation: str, dim: int | None = None) -> list[float]:
+def default_velocity_limits(representation: str, dim: int | None = None,
+                            ee_position_speed: float = EE_POSITION_SPEED) -> list[float]:
     """Per-dimension limits of the blending space of `ActionSpace(representation, dim)` (`TARGETS`:
-    none, inf)."""
+    none, inf); `ee_position_speed` (m/s) bounds each hand position axis."""
     space = ActionSpace(representation, dim)
     if space.representation == TARGETS:
         return [math.inf] * space.dim
@@ -56,7 +57,7 @@ def default_velocity_limits(representation: str, dim: int | None = None) -> list
     servo = cv.SERVO_VELOCITY_LIMITS
     if representation == "joint":
         return base + [servo[n] for n in cv.SERVO_DOFS]
-    arm = [EE_POSITION_SPEED] * 3 + [EE_ROTATION_RATE] * 6
+    arm = [ee_position_speed] * 3 + [EE_ROTATION_RATE] * 6
     return (base + [servo[n] for n in cv.TORSO_DOFS] + arm + arm + [servo[n] for n in cv.HEAD_DOFS]
             + [servo[n] for n in cv.GRIPPER_DOFS])
 
