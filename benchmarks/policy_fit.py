@@ -23,14 +23,12 @@ import json
 from pathlib import Path
 
 import numpy as np
-import torch
-from lerobot.datasets.lerobot_dataset import LeRobotDataset
-from torch.utils.data import DataLoader, Subset
 
 from astribot_gym import conventions as cv
 from lerobot_policy_duocore.action_targets import chunk_frames, read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
 from results_file import merge_entry  # benchmarks/results_file.py, beside this script
+from sampled_chunks import sample_chunks  # benchmarks/sampled_chunks.py
 
 RESULTS = Path(__file__).resolve().parent / "results" / "policy_fit.json"
 
@@ -90,16 +88,7 @@ def main() -> None:
     frames = np.flatnonzero(data["episode_index"] < args.episodes)[:: args.stride]
     labels = data[column][chunk_frames(data["episode_index"], frames, horizon)]
 
-    dataset = LeRobotDataset("astribot/policy-fit", root=args.dataset, episodes=list(range(args.episodes)))
-    position = {int(i): n for n, i in enumerate(dataset.hf_dataset["index"])}  # global frame -> item
-    loader = DataLoader(Subset(dataset, [position[int(f)] for f in frames]), batch_size=args.batch_size)
-    torch.manual_seed(args.seed)
-    predicted = []
-    with torch.no_grad():
-        for batch in loader:
-            chunk = policy.policy.predict_action_chunk(policy.preprocessor(batch))
-            predicted.append(policy.unnormalize(chunk).double().cpu().numpy())
-    predicted = np.concatenate(predicted)
+    predicted = sample_chunks(policy, args.dataset, args.episodes, frames, args.batch_size, args.seed)
 
     report = {"dataset": str(args.dataset), "column": column, "episodes": args.episodes,
               "frames": len(frames), "steps": args.steps, "groups": {}}

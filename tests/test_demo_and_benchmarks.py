@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 import subprocess
 import sys
 from pathlib import Path
 
 import av
+import numpy as np
 import pytest
 
 from astribot_gym.demo import main as demo_main
+from conftest import require
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -82,8 +85,9 @@ def test_policy_fit_benchmark_finds_the_shipped_policy_close_to_its_demonstratio
     commands within a tenth, 16 steps on far closer than holding the hands still; more episodes than the
     dataset holds are refused by name. These demonstrations are recorded without fumbles, its training
     ones with `--fumble 0.5`, which draws the seeds' grasp and throw jitter differently (up to 1 cm and
-    0.05 rad): measured 1.3 / 4.0 cm (left / right hand median) here, 1.6 / 3.9 cm on its own training
-    demonstrations of those seeds (`benchmarks/policy_fit.py`, 2026-12-25)."""
+    0.05 rad): measured 0.9 / 2.3 cm (left / right hand median) here for the checkpoint shipped since run
+    `state_v10_nodrop`; 1.3 / 4.0 cm, and 1.6 / 3.9 cm on its own training demonstrations of those seeds,
+    for the one before it (`benchmarks/policy_fit.py`, 2026-12-25)."""
     out = tmp_path / "fit.json"
     script = str(ROOT / "benchmarks" / "policy_fit.py")
     common = ["--policy.path", str(ROOT / "benchmarks" / "checkpoints" / "ThrowToy-state"), "--dataset",
@@ -161,3 +165,36 @@ def test_runner_replay_reproduces_a_demonstration_through_the_async_runner(tiny_
     # the throw's landing, through the runner and stepped directly, both past the 2 m goal
     (trial,) = result["latency"]["0.1"]["trials"]
     assert trial["measures"]["landing_distance"] > 2.0 and trial["direct_measures"]["landing_distance"] > 2.0, trial
+
+
+def test_grasp_fit_recovers_a_known_gain_and_takes_each_episodes_last_grasp(monkeypatch):
+    """The grasp-fit benchmark's two contracts: the least-squares gain G and bias b of e = G (p - mean p) + b
+    come back exactly from errors made that way, and each episode's frame is `lead` before the gripper
+    command's last rise (a retried grasp's, not the missed one's); an episode that never closes is named."""
+    require("lerobot_policy_duocore")
+    monkeypatch.syspath_prepend(str(ROOT / "benchmarks"))
+    grasp_fit = importlib.import_module("grasp_fit")
+    rng = np.random.default_rng(0)
+    position = rng.uniform(-10, 10, size=(12, 2))
+    gain, bias = np.array([[-0.35, 0.1], [0.05, -0.2]]), np.array([1.5, -0.5])
+    result = grasp_fit.fit(position, (position - position.mean(axis=0)) @ gain.T + bias)
+    np.testing.assert_allclose(result["G"], gain, atol=1e-3)
+    np.testing.assert_allclose(result["b_cm"], bias, atol=1e-2)
+    missed_then_held = [0] * 5 + [1] * 4 + [0] * 3 + [1] * 6 + [0] * 2  # closes at 5, opens, closes at 12
+    never = [0] * 10
+    gripper = np.array(missed_then_held + missed_then_held, dtype=float)
+    assert grasp_fit.grasp_frames(gripper, [(0, 20), (20, 40)], lead=3).tolist() == [9, 29]
+    with pytest.raises(SystemExit, match="frames 20-29 never closes its gripper"):
+        grasp_fit.grasp_frames(np.array(missed_then_held + never, dtype=float), [(0, 20), (20, 30)], lead=3)
+
+
+def test_grasp_fit_names_what_it_cannot_fit(tiny_dataset, tmp_path):
+    """More episodes than the dataset holds, and an object not in its object state, are refused by name."""
+    script = str(ROOT / "benchmarks" / "grasp_fit.py")
+    common = ["--policy.path", str(ROOT / "benchmarks" / "checkpoints" / "ThrowToy-state"), "--dataset",
+              str(tiny_dataset), "--output", str(tmp_path / "fit.json")]
+    for option, message in ((["--object", "toy", "--episodes", "3"], "has 2 episodes, not 3"),
+                            (["--object", "cabinet", "--episodes", "3"], "entries ['cabinet_x', 'cabinet_y']")):
+        run = subprocess.run([sys.executable, script, *common, *option], capture_output=True, text=True, timeout=300)
+        assert run.returncode != 0 and message in run.stderr, run.stderr[-500:]
+    assert not (tmp_path / "fit.json").exists()
