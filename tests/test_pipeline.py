@@ -265,7 +265,9 @@ def test_a_tasks_training_arguments_reach_lerobot_train_and_a_train_arg_override
     assert cat_food.object_offsets == ["cat_food"] and cat_food.base_loss_weight == 10
     assert cat_food.input_range_floor == 0.2 and cat_food.input_noise == 0.0
     toy = policy(["--task", "ThrowToy"])
-    assert toy.object_offsets == [] and toy.base_loss_weight == 1.0 and toy.input_noise == 0.0
+    assert toy.object_offsets == ["toy"] and toy.dropout == 0.0
+    assert toy.base_loss_weight == 1.0 and toy.input_noise == 0.0
+    assert policy(["--task", "StoreCatFood"]).dropout == 0.1
     assert not policy(["--task", "StoreCatFood", "--preset", "cpu"]).object_offsets
     assert policy(["--task", "ThrowToy", "--preset", "cpu"]).input_noise == 0.05
 

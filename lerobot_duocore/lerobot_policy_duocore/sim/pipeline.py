@@ -78,6 +78,13 @@ TASK_TRAIN_ARGS: dict[tuple[str, str], tuple[str, ...]] = {
     # 10/20): noise on the robot state, so that the images must say where the toy is (not yet isolated
     # from cpu_v7's newer demonstrations and longer schedule)
     ("ThrowToy", "cpu"): ("--policy.input_noise=0.05",),
+    # run state_v10_nodrop's (19/20 and 20/20 on the next 20 seeds, pick up 40/40; the preset's dropout
+    # of 0.1, run state_v6: 16/20 and 18/20, pick up 36/40): dropout shrank the grasp target toward where
+    # the toy usually lies, 0.74 cm of it for each cm of the toy's x on the policy's own training frames
+    # (benchmarks/grasp_fit.py), 0.98 without; the toy's position relative to the hands: 37/40 without it
+    # (state_v11_nodrop_nooff). StoreCatFood keeps the preset's dropout (without it 15/20 on new
+    # demonstrations, state_v45_nodrop: no measured gain)
+    ("ThrowToy", "state"): ("--policy.object_offsets=[toy]", "--policy.dropout=0.0"),
 }
 
 #: What a task's collection adds to `astribot-collect`'s defaults (before `--collect-arg`, which overrides
