@@ -82,8 +82,9 @@ TASK_TRAIN_ARGS: dict[tuple[str, str], tuple[str, ...]] = {
     # of 0.1, run state_v6: 16/20 and 18/20, pick up 36/40): dropout shrank the grasp target toward where
     # the toy usually lies, 0.74 cm of it for each cm of the toy's x on the policy's own training frames
     # (benchmarks/grasp_fit.py), 0.98 without; the toy's position relative to the hands: 37/40 without it
-    # (state_v11_nodrop_nooff). StoreCatFood keeps the preset's dropout (without it 15/20 on new
-    # demonstrations, state_v45_nodrop: no measured gain)
+    # (state_v11_nodrop_nooff). StoreCatFood keeps the preset's dropout: on the same 50 demonstrations
+    # 15/20 and 17/20 on the next 20 seeds with it (state_v46, 32/40), 14/20 (2 tipped) and 13/20 without
+    # (state_v46_nodrop, 27/40)
     ("ThrowToy", "state"): ("--policy.object_offsets=[toy]", "--policy.dropout=0.0"),
 }
 
