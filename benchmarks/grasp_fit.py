@@ -33,7 +33,8 @@ from astribot_gym import conventions as cv
 from lerobot_policy_duocore.action_targets import episode_bounds, read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
 from results_file import merge_entry  # benchmarks/results_file.py, beside this script
-from sampled_chunks import sample_chunks  # benchmarks/sampled_chunks.py
+# benchmarks/sampled_chunks.py, beside this script
+from sampled_chunks import add_sampling_arguments, require_episodes, sample_chunks
 
 RESULTS = Path(__file__).resolve().parent / "results" / "grasp_fit.json"
 STATE, ENV = "observation.state", "observation.environment_state"
@@ -62,15 +63,11 @@ def fit(position: np.ndarray, error: np.ndarray) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--policy.path", dest="policy_path", type=Path, required=True)
-    parser.add_argument("--dataset", type=Path, required=True, help="the LeRobotDataset folder it trained on")
+    add_sampling_arguments(parser, RESULTS)
     parser.add_argument("--object", required=True, help="a body of the object state, e.g. toy")
     parser.add_argument("--arm", choices=cv.ARMS, default="right", help="the grasping hand")
     parser.add_argument("--episodes", type=int, default=20, help="the first N episodes")
     parser.add_argument("--lead", type=int, default=8, help="frames before the gripper closes")
-    parser.add_argument("--batch-size", type=int, default=32)
-    parser.add_argument("--seed", type=int, default=0, help="seeds the sampling noise")
-    parser.add_argument("--output", type=Path, default=RESULTS)
     args = parser.parse_args()
     if args.episodes < 3 or args.lead < 0:
         parser.error("--episodes must be at least 3 (a fit of two position axes) and --lead >= 0")
@@ -89,9 +86,7 @@ def main() -> None:
     if column not in info or any(e not in names for e in entries):
         raise SystemExit(f"{args.dataset} needs {column!r} and {ENV} entries {entries} (its object state: {names})")
     data = read_columns(args.dataset, [column, STATE, ENV, "episode_index"])
-    available = int(data["episode_index"].max()) + 1
-    if args.episodes > available:
-        raise SystemExit(f"{args.dataset} has {available} episodes, not {args.episodes}")
+    require_episodes(args.dataset, data["episode_index"], args.episodes)
     bounds = episode_bounds(data["episode_index"])[: args.episodes]
     arm = cv.ARMS.index(args.arm)
     frames = grasp_frames(data[column][:, cv.EE_ACTION_SLICES["gripper"].start + arm], bounds, args.lead)

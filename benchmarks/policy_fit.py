@@ -28,7 +28,8 @@ from astribot_gym import conventions as cv
 from lerobot_policy_duocore.action_targets import chunk_frames, read_columns
 from lerobot_policy_duocore.execution.chunk_policy import LeRobotChunkPolicy
 from results_file import merge_entry  # benchmarks/results_file.py, beside this script
-from sampled_chunks import sample_chunks  # benchmarks/sampled_chunks.py
+# benchmarks/sampled_chunks.py, beside this script
+from sampled_chunks import add_sampling_arguments, require_episodes, sample_chunks
 
 RESULTS = Path(__file__).resolve().parent / "results" / "policy_fit.json"
 
@@ -59,14 +60,10 @@ def errors(predicted: np.ndarray, label: np.ndarray, entries: slice, kind: str) 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--policy.path", dest="policy_path", type=Path, required=True)
-    parser.add_argument("--dataset", type=Path, required=True, help="the LeRobotDataset folder it trained on")
+    add_sampling_arguments(parser, RESULTS)
     parser.add_argument("--episodes", type=int, default=2, help="the first N episodes")
     parser.add_argument("--stride", type=int, default=10, help="every n-th frame")
     parser.add_argument("--steps", type=int, nargs="+", default=[0, 8, 16, 31], help="chunk steps reported")
-    parser.add_argument("--batch-size", type=int, default=32)
-    parser.add_argument("--seed", type=int, default=0, help="seeds the sampling noise")
-    parser.add_argument("--output", type=Path, default=RESULTS)
     args = parser.parse_args()
     if args.episodes < 1 or args.stride < 1:
         parser.error("--episodes and --stride must be at least 1")
@@ -82,9 +79,7 @@ def main() -> None:
         raise SystemExit(f"{args.dataset} has no {column!r} column (the {config.action_representation} "
                          f"policy's labels); its columns: {sorted(features)}")
     data = read_columns(args.dataset, [column, "episode_index", "observation.state"])
-    available = int(data["episode_index"].max()) + 1
-    if args.episodes > available:
-        raise SystemExit(f"{args.dataset} has {available} episodes, not {args.episodes}")
+    require_episodes(args.dataset, data["episode_index"], args.episodes)
     frames = np.flatnonzero(data["episode_index"] < args.episodes)[:: args.stride]
     labels = data[column][chunk_frames(data["episode_index"], frames, horizon)]
 
